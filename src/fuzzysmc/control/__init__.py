@@ -1,0 +1,22 @@
+"""Controllers: conventional SMC (Eq. 12), fuzzy-tuned SMC (Sections 3-4) and a PID baseline."""
+
+from fuzzysmc.control.base import SIGNAL_NAMES, Controller, ErrorConvention, error_sign
+from fuzzysmc.control.fuzzy_smc import FuzzyTunedSMC, Gating
+from fuzzysmc.control.pid import PID
+from fuzzysmc.control.smc import SMC, NominalModel
+from fuzzysmc.control.surface import SlidingSurface, Switching, switch
+
+__all__ = [
+    "PID",
+    "SIGNAL_NAMES",
+    "SMC",
+    "Controller",
+    "ErrorConvention",
+    "FuzzyTunedSMC",
+    "Gating",
+    "NominalModel",
+    "SlidingSurface",
+    "Switching",
+    "error_sign",
+    "switch",
+]

@@ -1,0 +1,111 @@
+"""Fuzzy-tuned sliding mode control: the paper's rotating (λ), shifting (γ) surface and adapted gain K.
+
+Any subset of the three tuners may be given; with none, the controller is the conventional SMC.
+
+* slope tuner (Table 1): ``lam = FIS(e, e_dot)``, Section 3;
+* intercept tuner (Table 2): ``gamma = gate * FIS(e, e_dot)``; the paper updates the intercept "only when
+  the initial condition of the system is located in the first and third quadrants". ``gating`` selects
+  the reading: ``"current"`` (the present state ``e e_dot > 0``), ``"initial"`` (the first sample's state,
+  fixed for the run) or ``"always"``;
+* gain tuner (Section 4 rules): ``k = FIS(s)``.
+
+Time derivatives of the tuned ``lam`` and ``gamma`` are not fed forward (the paper's proofs treat them as
+constants; ``docs/assumptions.md``).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzysmc.control.base import ErrorConvention
+from fuzzysmc.control.smc import SMC, NominalModel
+from fuzzysmc.control.surface import Switching
+from fuzzysmc.fuzzy import FuzzySystem
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["FuzzyTunedSMC", "Gating"]
+
+Gating = Literal["current", "initial", "always"]
+
+
+class FuzzyTunedSMC(SMC):
+    """SMC whose slope, intercept and hitting gain are chosen by fuzzy inference systems.
+
+    Parameters
+    ----------
+    nominal, lam, k, phi, switching, error
+        As for :class:`~fuzzysmc.control.smc.SMC`; ``lam`` and ``k`` are the values used when the
+        respective tuner is absent, and ``lam`` defines the fixed nominal surface ``s_nom``.
+    slope
+        FIS with inputs ``e`` (m), ``e_dot`` (m/s) and an output in 1/s, or ``None``.
+    intercept
+        FIS with inputs ``e``, ``e_dot`` and an output in m/s, or ``None``.
+    gain
+        FIS with input ``s`` (m/s) and an output in N, or ``None``.
+    gating
+        When the intercept tuner acts (see module docstring).
+    """
+
+    def __init__(
+        self,
+        nominal: NominalModel,
+        lam: float = 0.2,
+        k: float = 20.0,
+        phi: float = 0.01,
+        switching: Switching = "sat",
+        error: ErrorConvention = "z_minus_zd",
+        *,
+        slope: FuzzySystem | None = None,
+        intercept: FuzzySystem | None = None,
+        gain: FuzzySystem | None = None,
+        gating: Gating = "current",
+    ) -> None:
+        super().__init__(nominal, lam=lam, k=k, phi=phi, switching=switching, error=error)
+        if gating not in ("current", "initial", "always"):
+            raise ValueError(f"gating must be 'current', 'initial' or 'always', not {gating!r}")
+        self.slope = slope
+        self.intercept = intercept
+        self.gain = gain
+        self.gating: Gating = gating
+        self._initial_gate: FloatArray | None = None
+
+    @property
+    def tuners(self) -> tuple[str, ...]:
+        """Names of the active tuners, in the order slope, intercept, gain."""
+        names = ("slope", "intercept", "gain")
+        systems = (self.slope, self.intercept, self.gain)
+        return tuple(n for n, s in zip(names, systems, strict=True) if s is not None)
+
+    def reset(self, n_runs: int) -> None:
+        """Prepare for ``n_runs`` parallel runs and forget the initial-quadrant gate."""
+        super().reset(n_runs)
+        self._initial_gate = None
+
+    def _slope(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
+        if self.slope is None:
+            return super()._slope(e, e_dot)
+        return self.slope.evaluate_array(e=e, e_dot=e_dot)
+
+    def _intercept(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
+        if self.intercept is None:
+            return super()._intercept(e, e_dot)
+        quadrant13 = (e * e_dot > 0.0).astype(np.float64)
+        if self.gating == "current":
+            gate = quadrant13
+        elif self.gating == "initial":
+            if self._initial_gate is None:
+                self._initial_gate = quadrant13
+            gate = self._initial_gate
+        else:
+            gate = np.ones(e.shape)
+        out: FloatArray = gate * self.intercept.evaluate_array(e=e, e_dot=e_dot)
+        return out
+
+    def _gain(self, s: FloatArray) -> FloatArray:
+        if self.gain is None:
+            return super()._gain(s)
+        return self.gain.evaluate_array(s=s)

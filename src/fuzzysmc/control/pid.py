@@ -1,0 +1,68 @@
+"""PID depth controller with conditional-integration anti-windup (a baseline, not in the paper)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzysmc.reference import RefSample
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["PID"]
+
+
+class PID:
+    """``u = kp e + ki ∫e dt + kd ė`` with ``e = z_d - z`` (m), clamped to ``±u_limit`` (N).
+
+    The integrator (forward Euler over the control period ``dt``) is frozen while the output is saturated
+    and the error would drive it further into saturation.
+
+    Parameters
+    ----------
+    kp, ki, kd
+        Gains in N/m, N/(m s) and N s/m.
+    dt
+        Control period (s), for the integrator.
+    u_limit
+        Output clamp (N); ``inf`` for none.
+    """
+
+    def __init__(
+        self, kp: float, ki: float, kd: float, dt: float, u_limit: float = math.inf
+    ) -> None:
+        for name, value in (("kp", kp), ("ki", ki), ("kd", kd)):
+            if not math.isfinite(value) or value < 0.0:
+                raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
+        if not dt > 0.0:
+            raise ValueError(f"dt must be > 0, got {dt!r}")
+        if not u_limit > 0.0:
+            raise ValueError(f"u_limit must be > 0, got {u_limit!r}")
+        self.kp, self.ki, self.kd, self.dt, self.u_limit = kp, ki, kd, dt, u_limit
+        self._integral = np.zeros(1)
+
+    def reset(self, n_runs: int) -> None:
+        """Zero the integrators of ``n_runs`` parallel runs."""
+        self._integral = np.zeros(n_runs)
+
+    def step(
+        self, t: float, z: FloatArray, w: FloatArray, ref: RefSample
+    ) -> tuple[FloatArray, dict[str, FloatArray]]:
+        """Thrust command (N) and signals ``e`` (m), ``integral`` (m s), ``nonfinite``."""
+        bad = ~(np.isfinite(z) & np.isfinite(w))
+        e = ref.z_d - z
+        e_dot = ref.zd_dot - w
+        if bad.any():
+            e = np.where(bad, 0.0, e)
+            e_dot = np.where(bad, 0.0, e_dot)
+        u_raw = self.kp * e + self.ki * self._integral + self.kd * e_dot
+        saturated_up = (u_raw > self.u_limit) & (e > 0.0)
+        saturated_dn = (u_raw < -self.u_limit) & (e < 0.0)
+        integrate = ~(saturated_up | saturated_dn)
+        self._integral = np.where(integrate, self._integral + e * self.dt, self._integral)
+        u = np.clip(u_raw, -self.u_limit, self.u_limit)
+        if bad.any():
+            u = np.where(bad, 0.0, u)
+        return u, {"e": e, "integral": self._integral.copy(), "nonfinite": bad.astype(np.float64)}

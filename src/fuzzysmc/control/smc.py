@@ -1,0 +1,145 @@
+"""Sliding mode depth controller, Eq. (12) of the paper, on a nominal model kept apart from the plant.
+
+``u = c_hat w|w| + d_hat + m_hat (zd_ddot - σ lam e_dot) - σ k sw(s/φ)`` with ``e = σ (z - z_d)``. For
+``σ = +1`` this is Eq. (12) (the paper writes ``ż`` for ``ė``, identical for a set point). The fuzzy-tuned
+variant (``fuzzysmc.control.fuzzy_smc``) overrides how ``lam``, ``gamma`` and ``k`` are chosen.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fuzzysmc.control.base import ErrorConvention, error_sign
+from fuzzysmc.control.surface import Switching, switch
+from fuzzysmc.reference import RefSample
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["SMC", "NominalModel"]
+
+
+@dataclass(frozen=True, slots=True)
+class NominalModel:
+    """What the controller believes of the vehicle.
+
+    Parameters
+    ----------
+    mass
+        Nominal mass plus added mass ``m_hat`` (kg).
+    damping
+        Nominal quadratic damping ``c_hat`` (kg/m).
+    disturbance
+        Constant disturbance estimate ``d_hat`` (N); the paper's Eq. (12) cancels ``d`` itself, which no
+        real controller knows, so the default estimate is 0.
+    """
+
+    mass: float = 50.0  # kg
+    damping: float = 250.0  # kg/m
+    disturbance: float = 0.0  # N
+
+
+class SMC:
+    """Conventional sliding mode controller (constant ``lam``, ``k``; ``gamma = 0``).
+
+    Parameters
+    ----------
+    nominal
+        The nominal model used by the equivalent control.
+    lam
+        Slope ``λ`` of the sliding line (1/s).
+    k
+        Hitting gain ``K`` (N).
+    phi
+        Boundary-layer thickness ``φ`` (m/s).
+    switching
+        ``"sat"`` (Eq. 6 corrected), ``"sign"`` (Eq. 5) or ``"tanh"``.
+    error
+        Error convention: ``"z_minus_zd"`` (``e = z - z_d``) or ``"zd_minus_z"``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fuzzysmc.reference import RefSample
+    >>> ctrl = SMC(NominalModel(), lam=0.2, k=20.0, phi=0.01)
+    >>> ctrl.reset(1)
+    >>> z = np.zeros(1); w = np.zeros(1)
+    >>> u, sig = ctrl.step(0.0, z, w, RefSample(np.full(1, 10.0), np.zeros(1), np.zeros(1)))
+    >>> float(u[0]), float(sig["s"][0])
+    (20.0, -2.0)
+    """
+
+    def __init__(
+        self,
+        nominal: NominalModel,
+        lam: float = 0.2,
+        k: float = 20.0,
+        phi: float = 0.01,
+        switching: Switching = "sat",
+        error: ErrorConvention = "z_minus_zd",
+    ) -> None:
+        for name, value in (("lam", lam), ("k", k), ("phi", phi)):
+            if not np.isfinite(value) or value <= 0.0:
+                raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        self.nominal = nominal
+        self.lam0 = float(lam)
+        self.k0 = float(k)
+        self.phi = float(phi)
+        self.switching: Switching = switching
+        self.error: ErrorConvention = error
+        self.sigma = error_sign(error)
+        switch(np.zeros(1), switching)  # validates the switching kind
+        self._n = 0
+
+    def reset(self, n_runs: int) -> None:
+        """Prepare for ``n_runs`` parallel runs."""
+        self._n = n_runs
+
+    # Hooks for the fuzzy-tuned variant -------------------------------------------------------------
+    def _slope(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
+        return np.full(e.shape, self.lam0)
+
+    def _intercept(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
+        return np.zeros(e.shape)
+
+    def _gain(self, s: FloatArray) -> FloatArray:
+        return np.full(s.shape, self.k0)
+
+    # -----------------------------------------------------------------------------------------------
+    def step(
+        self, t: float, z: FloatArray, w: FloatArray, ref: RefSample
+    ) -> tuple[FloatArray, dict[str, FloatArray]]:
+        """Thrust command (N) and signals, following the contract of ``docs/architecture.md``."""
+        bad = ~(np.isfinite(z) & np.isfinite(w))
+        if bad.any():
+            z = np.where(bad, ref.z_d, z)
+            w = np.where(bad, ref.zd_dot, w)
+        sg = self.sigma
+        e = sg * (z - ref.z_d)
+        e_dot = sg * (w - ref.zd_dot)
+        lam = self._slope(e, e_dot)
+        gamma = self._intercept(e, e_dot)
+        s = e_dot + lam * e + gamma
+        s_nom = e_dot + self.lam0 * e
+        k = self._gain(s)
+        nm = self.nominal
+        u_eq = (
+            nm.damping * w * np.abs(w) + nm.disturbance + nm.mass * (ref.zd_ddot - sg * lam * e_dot)
+        )
+        u_sw = -sg * k * switch(s / self.phi, self.switching)
+        u = u_eq + u_sw
+        if bad.any():
+            u = np.where(bad, 0.0, u)
+        signals = {
+            "s": s,
+            "s_nom": s_nom,
+            "lam": lam,
+            "gamma": gamma,
+            "k": k,
+            "u_eq": u_eq,
+            "u_sw": u_sw,
+            "nonfinite": bad.astype(np.float64),
+        }
+        return u, signals

@@ -1,0 +1,69 @@
+"""Disturbance force ``d(t)`` (N): bias + sinusoid + sampled Gaussian noise held over a period.
+
+The paper's Fig. 10 shows "sampled Gaussian noise"; we hold each sample for ``hold`` seconds. The noise
+is drawn once per run from ``numpy.random.default_rng(seed)``, so that both backends use one stream and
+every run is reproducible from its seed (recorded in the run's outputs).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["Disturbance"]
+
+
+@dataclass(frozen=True, slots=True)
+class Disturbance:
+    """Composable disturbance force.
+
+    Parameters
+    ----------
+    sigma
+        Standard deviation of the held Gaussian noise (N).
+    hold
+        Sample-and-hold period of the noise (s); must be a multiple of the integration step.
+    bias
+        Constant force (N), e.g. residual buoyancy (positive pushes the vehicle up, as ``d`` enters
+        Eq. (11) with a plus sign on the left).
+    amplitude, period, phase
+        Sinusoidal force ``amplitude * sin(2π t / period + phase)`` (N, s, rad).
+    bound
+        Declared bound ``δ`` of ``|d - d_hat|`` (N, Assumption 3) for the Theorem 1 gain check;
+        ``nan`` means "derive it" as ``|bias| + |amplitude| + 3 sigma``.
+    """
+
+    sigma: float = 5.0  # N
+    hold: float = 0.1  # s
+    bias: float = 0.0  # N
+    amplitude: float = 0.0  # N
+    period: float = 10.0  # s
+    phase: float = 0.0  # rad
+    bound: float = math.nan  # N
+
+    def effective_bound(self) -> float:
+        """The disturbance bound ``δ`` (N) used by the Theorem 1 check."""
+        if math.isfinite(self.bound):
+            return self.bound
+        return abs(self.bias) + abs(self.amplitude) + 3.0 * self.sigma
+
+    def draw_noise(self, seed: int, n_samples: int) -> FloatArray:
+        """The held noise samples (N) of one run, from ``default_rng(seed)``."""
+        if self.sigma == 0.0:
+            return np.zeros(n_samples)
+        rng = np.random.default_rng(seed)
+        out: FloatArray = self.sigma * rng.standard_normal(n_samples)
+        return out
+
+    def deterministic(self, t: float | FloatArray) -> FloatArray:
+        """Bias plus sinusoid at time(s) ``t`` (N)."""
+        tt = np.asarray(t, dtype=np.float64)
+        base = np.full(tt.shape, self.bias, dtype=np.float64)
+        if self.amplitude != 0.0:
+            base = base + self.amplitude * np.sin(2.0 * np.pi * tt / self.period + self.phase)
+        return base

@@ -1,0 +1,880 @@
+"""Scenario files: TOML → frozen, validated dataclasses, with errors that name the offending key.
+
+A scenario describes one closed-loop experiment: the true plant, the actuator, the disturbance, the
+reference, the controller (with its nominal model and fuzzy tuners) and the time grid. Every key has a
+documented default (``docs/scenarios.md``); unknown keys are errors. All problems of a file are reported
+at once by :class:`ScenarioError`.
+
+Examples
+--------
+>>> from fuzzysmc.scenario import load_scenario
+>>> sc = load_scenario("paper_case2_smc")
+>>> sc.plant.mass, sc.controller.nominal.mass
+(55.0, 50.0)
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import importlib.resources
+import json
+import math
+import tomllib
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any, Literal, TypeVar
+
+from fuzzysmc.control.base import ErrorConvention
+from fuzzysmc.control.fuzzy_smc import Gating
+from fuzzysmc.control.smc import NominalModel
+from fuzzysmc.control.surface import Switching
+from fuzzysmc.plants.actuator import Actuator
+from fuzzysmc.plants.depth import DepthPlant
+from fuzzysmc.plants.disturbance import Disturbance
+from fuzzysmc.reference import Reference
+from fuzzysmc.simulate import Timing
+
+__all__ = [
+    "ControllerSpec",
+    "InputSpec",
+    "PIDSpec",
+    "Scenario",
+    "ScenarioError",
+    "SimulationSpec",
+    "TunerSpec",
+    "list_scenarios",
+    "load_scenario",
+    "parse_scenario",
+    "scenario_from_dict",
+    "scenario_to_dict",
+]
+
+Backend = Literal["auto", "python", "c"]
+ControllerKind = Literal["smc", "fsmc", "pid"]
+T = TypeVar("T")
+
+
+class ScenarioError(ValueError):
+    """A scenario is malformed; ``problems`` lists every problem as ``"key.path: message"``."""
+
+    def __init__(self, problems: list[str], source: str = "") -> None:
+        self.problems = list(problems)
+        self.source = source
+        head = f"{source}: " if source else ""
+        if len(problems) == 1:
+            super().__init__(head + problems[0])
+        else:
+            body = "\n".join(f"  - {p}" for p in problems)
+            super().__init__(f"{head}{len(problems)} problems:\n{body}")
+
+
+# --------------------------------------------------------------------------------------------------
+# Specs
+# --------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class InputSpec:
+    """One input of a tuner: ``N``/``Z``/``P`` over ``[-half_range, half_range]`` unless ``terms``.
+
+    ``terms`` maps term names to membership parameters: 3 numbers → triangle, 4 → trapezoid, or a table
+    ``{shape = "left_shoulder" | "right_shoulder" | "triangle" | "trapezoid", params = [...]}``.
+    """
+
+    name: str
+    half_range: float
+    terms: tuple[tuple[str, Any], ...] | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class TunerSpec:
+    """A fuzzy tuner (Tables 1, 2 or the K rules): inputs, singletons, rules, operators."""
+
+    inputs: tuple[InputSpec, ...]
+    output: str
+    singletons: tuple[tuple[str, float], ...]
+    rules: tuple[str, ...]
+    conjunction: Literal["min", "product"] = "min"
+    defuzzifier: Literal["weighted_average", "max_aggregation"] = "weighted_average"
+    default: float | None = None
+
+    @property
+    def singleton_values(self) -> tuple[float, ...]:
+        """The singleton values, in declaration order."""
+        return tuple(v for _, v in self.singletons)
+
+
+@dataclass(frozen=True, slots=True)
+class PIDSpec:
+    """PID gains (N/m, N/(m s), N s/m) and output limit (N)."""
+
+    kp: float = 100.0
+    ki: float = 10.0
+    kd: float = 200.0
+    u_limit: float = math.inf
+
+
+@dataclass(frozen=True, slots=True)
+class ControllerSpec:
+    """Controller description; ``kind`` is ``"smc"``, ``"fsmc"`` (at least one tuner) or ``"pid"``."""
+
+    kind: ControllerKind = "smc"
+    lam: float = 0.2  # 1/s, paper Section 5
+    k: float = 20.0  # N, paper Section 5
+    phi: float = 0.01  # m/s, paper Section 5
+    eta: float = 0.05  # m/s², sliding-condition margin of Eq. (3), for the Theorem 1 check
+    switching: Switching = "sat"
+    error: ErrorConvention = "z_minus_zd"
+    gating: Gating = "current"
+    nominal: NominalModel = field(default_factory=NominalModel)
+    slope: TunerSpec | None = None
+    intercept: TunerSpec | None = None
+    gain: TunerSpec | None = None
+    pid: PIDSpec | None = None
+
+    @property
+    def label(self) -> str:
+        """Short human name: ``SMC``, ``FSMC(slope+gain)``, ``PID``."""
+        if self.kind == "pid":
+            return "PID"
+        tuners = [n for n in ("slope", "intercept", "gain") if getattr(self, n) is not None]
+        return "SMC" if not tuners else f"FSMC({'+'.join(tuners)})"
+
+
+@dataclass(frozen=True, slots=True)
+class SimulationSpec:
+    """Time grid and backend."""
+
+    dt: float = 0.01  # s, control period (100 Hz)
+    t_final: float = 60.0  # s
+    substeps: int = 10  # RK4 steps per control period (1 kHz integration)
+    backend: Backend = "auto"
+
+    @property
+    def timing(self) -> Timing:
+        """The simulator's :class:`~fuzzysmc.simulate.Timing`."""
+        return Timing(dt=self.dt, t_final=self.t_final, substeps=self.substeps)
+
+
+@dataclass(frozen=True, slots=True)
+class Scenario:
+    """A validated scenario. Build one with :func:`load_scenario` or directly in Python."""
+
+    name: str = "custom"
+    description: str = ""
+    seed: int = 1
+    plant: DepthPlant = field(default_factory=DepthPlant)
+    actuator: Actuator = field(default_factory=Actuator)
+    disturbance: Disturbance = field(default_factory=Disturbance)
+    reference: Reference = field(default_factory=Reference)
+    controller: ControllerSpec = field(default_factory=ControllerSpec)
+    simulation: SimulationSpec = field(default_factory=SimulationSpec)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data in the TOML schema (``load`` of its TOML gives this scenario back)."""
+        return scenario_to_dict(self)
+
+    def digest(self) -> str:
+        """SHA-256 of the canonical JSON form: the scenario hash recorded in run manifests."""
+        text = json.dumps(self.to_dict(), sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario:
+        """A copy with dotted-key overrides applied and validated again."""
+        return scenario_from_dict(_apply_overrides(self.to_dict(), overrides), source=self.name)
+
+
+def _tuner_to_dict(spec: TunerSpec) -> dict[str, Any]:
+    inputs: dict[str, Any] = {}
+    for inp in spec.inputs:
+        entry: dict[str, Any] = {"range": inp.half_range}
+        if inp.terms is not None:
+            entry["terms"] = {k: v for k, v in inp.terms}
+        inputs[inp.name] = entry
+    out: dict[str, Any] = {
+        "inputs": inputs,
+        "singletons": dict(spec.singletons),
+        "rules": list(spec.rules),
+        "conjunction": spec.conjunction,
+        "defuzzifier": spec.defuzzifier,
+    }
+    if spec.default is not None:
+        out["default"] = spec.default
+    return out
+
+
+def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
+    """The scenario as plain data in the TOML schema (``inf`` and ``nan`` stay floats)."""
+    c = sc.controller
+    ctrl: dict[str, Any] = {
+        "kind": c.kind,
+        "lam": c.lam,
+        "k": c.k,
+        "phi": c.phi,
+        "eta": c.eta,
+        "switching": c.switching,
+        "error": c.error,
+        "gating": c.gating,
+        "nominal": asdict(c.nominal),
+    }
+    for which in ("slope", "intercept", "gain"):
+        t = getattr(c, which)
+        if t is not None:
+            ctrl[which] = _tuner_to_dict(t)
+    if c.pid is not None:
+        ctrl["pid"] = asdict(c.pid)
+    return {
+        "name": sc.name,
+        "description": sc.description,
+        "seed": sc.seed,
+        "plant": asdict(sc.plant),
+        "actuator": asdict(sc.actuator),
+        "disturbance": asdict(sc.disturbance),
+        "reference": asdict(sc.reference),
+        "controller": ctrl,
+        "simulation": asdict(sc.simulation),
+    }
+
+
+# --------------------------------------------------------------------------------------------------
+# Default tuners (the paper's tables; the numbers are our documented choices, docs/assumptions.md)
+# --------------------------------------------------------------------------------------------------
+
+TABLE1 = (  # slope λ, Table 1: rows e_dot, columns e
+    ("N", ("VS", "S", "M")),
+    ("Z", ("S", "M", "L")),
+    ("P", ("M", "L", "VL")),
+)
+TABLE2 = (  # intercept γ, Table 2
+    ("N", ("PL", "PM", "PS")),
+    ("Z", ("PM", "Z", "NM")),
+    ("P", ("NS", "NM", "NL")),
+)
+
+
+def _table_rules(table: tuple[tuple[str, tuple[str, ...]], ...], out: str) -> tuple[str, ...]:
+    return tuple(
+        f"if e is {e_term} and e_dot is {e_dot_term} then {out} is {cell}"
+        for e_dot_term, cols in table
+        for e_term, cell in zip(("N", "Z", "P"), cols, strict=True)
+    )
+
+
+DEFAULT_TUNERS: dict[str, dict[str, Any]] = {
+    "slope": {
+        "output": "lam",
+        "inputs": {"e": 10.0, "e_dot": 2.0},
+        "singletons": {"VS": 0.1, "S": 0.15, "M": 0.2, "L": 0.25, "VL": 0.3},
+        "rules": _table_rules(TABLE1, "lam"),
+    },
+    "intercept": {
+        "output": "gamma",
+        "inputs": {"e": 10.0, "e_dot": 2.0},
+        "singletons": {
+            "NL": -0.5,
+            "NM": -1.0 / 3.0,
+            "NS": -1.0 / 6.0,
+            "Z": 0.0,
+            "PS": 1.0 / 6.0,
+            "PM": 1.0 / 3.0,
+            "PL": 0.5,
+        },
+        "rules": _table_rules(TABLE2, "gamma"),
+    },
+    "gain": {
+        "output": "k",
+        "inputs": {"s": 2.0},
+        "singletons": {"S": 10.0, "M": 20.0, "L": 30.0},
+        "rules": ("if s is N then k is S", "if s is Z then k is M", "if s is P then k is L"),
+    },
+}
+
+
+# --------------------------------------------------------------------------------------------------
+# Reading with precise errors
+# --------------------------------------------------------------------------------------------------
+
+
+class _Reader:
+    """Walks one TOML table, collecting problems as ``"dotted.key: message"``."""
+
+    def __init__(self, data: Mapping[str, Any], path: str, problems: list[str]) -> None:
+        self.data = data
+        self.path = path
+        self.problems = problems
+        self.seen: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}" if self.path else name
+
+    def fail(self, name: str, message: str) -> None:
+        self.problems.append(f"{self.key(name)}: {message}")
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def raw(self, name: str) -> Any:
+        self.seen.add(name)
+        return self.data.get(name)
+
+    def number(
+        self,
+        name: str,
+        default: float,
+        *,
+        lo: float | None = None,
+        lo_open: bool = False,
+        hi: float | None = None,
+        allow_inf: bool = False,
+        allow_nan: bool = False,
+        unit: str = "",
+    ) -> float:
+        if name not in self.data:
+            return default
+        v = self.raw(name)
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            self.fail(name, f"expected a number{_unit(unit)}, got {_show(v)}")
+            return default
+        x = float(v)
+        if math.isnan(x):
+            if not allow_nan:
+                self.fail(name, "must be a finite number, got nan")
+            return x if allow_nan else default
+        if math.isinf(x) and not allow_inf:
+            self.fail(name, f"must be finite, got {_show(v)}")
+            return default
+        if lo is not None and (x < lo or (lo_open and x == lo)):
+            rel = ">" if lo_open else ">="
+            self.fail(name, f"must be {rel} {lo:g}{_unit(unit)}, got {_show(v)}")
+            return default
+        if hi is not None and x > hi:
+            self.fail(name, f"must be <= {hi:g}{_unit(unit)}, got {_show(v)}")
+            return default
+        return x
+
+    def integer(self, name: str, default: int, *, lo: int | None = None) -> int:
+        if name not in self.data:
+            return default
+        v = self.raw(name)
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.fail(name, f"expected an integer, got {_show(v)}")
+            return default
+        if lo is not None and v < lo:
+            self.fail(name, f"must be >= {lo}, got {v}")
+            return default
+        return v
+
+    def choice(self, name: str, default: T, choices: tuple[T, ...]) -> T:
+        if name not in self.data:
+            return default
+        v = self.raw(name)
+        if v not in choices:
+            opts = ", ".join(repr(c) for c in choices)
+            self.fail(name, f"must be one of {opts}, got {_show(v)}")
+            return default
+        return v  # type: ignore[no-any-return]
+
+    def string(self, name: str, default: str) -> str:
+        if name not in self.data:
+            return default
+        v = self.raw(name)
+        if not isinstance(v, str):
+            self.fail(name, f"expected a string, got {_show(v)}")
+            return default
+        return v
+
+    def table(self, name: str) -> _Reader | None:
+        if name not in self.data:
+            return None
+        v = self.raw(name)
+        if not isinstance(v, dict):
+            self.fail(name, f"expected a table, got {_show(v)}")
+            return None
+        return _Reader(v, self.key(name), self.problems)
+
+    def finish(self) -> None:
+        for extra in sorted(set(self.data) - self.seen):
+            known = ", ".join(sorted(self.seen | set(self._known)))
+            self.fail(extra, f"unknown key (known here: {known})" if known else "unknown key")
+
+    _known: tuple[str, ...] = ()
+
+    def expect(self, *names: str) -> None:
+        """Declare the keys this table may hold (for the unknown-key message)."""
+        self._known = names
+
+
+def _unit(unit: str) -> str:
+    return f" {unit}" if unit else ""
+
+
+def _show(v: Any) -> str:
+    if isinstance(v, str):
+        return repr(v)
+    if isinstance(v, dict):
+        return "a table"
+    if isinstance(v, list):
+        return "an array"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return repr(v)
+
+
+def _read_section(
+    r: _Reader | None, cls: type[T], spec: Mapping[str, Callable[[_Reader, str, Any], Any]]
+) -> T:
+    """Read the scalar fields of a dataclass section; ``spec`` maps field → reader."""
+    default = cls()
+    if r is None:
+        return default
+    r.expect(*spec)
+    kw = {name: fn(r, name, getattr(default, name)) for name, fn in spec.items() if r.has(name)}
+    r.finish()
+    return replace(default, **kw)  # type: ignore[type-var]
+
+
+def _pos(unit: str = "", allow_inf: bool = False) -> Callable[[_Reader, str, Any], float]:
+    return lambda r, n, d: r.number(n, d, lo=0.0, lo_open=True, unit=unit, allow_inf=allow_inf)
+
+
+def _nonneg(unit: str = "", allow_inf: bool = False) -> Callable[[_Reader, str, Any], float]:
+    return lambda r, n, d: r.number(n, d, lo=0.0, unit=unit, allow_inf=allow_inf)
+
+
+def _any(unit: str = "") -> Callable[[_Reader, str, Any], float]:
+    return lambda r, n, d: r.number(n, d, unit=unit)
+
+
+def _rel() -> Callable[[_Reader, str, Any], float]:
+    return lambda r, n, d: r.number(n, d, lo=0.0, hi=0.99)
+
+
+PLANT_FIELDS = {
+    "mass": _pos("kg"),
+    "damping": _nonneg("kg/m"),
+    "mass_amplitude": _rel(),
+    "mass_period": _pos("s"),
+    "damping_amplitude": _rel(),
+    "damping_period": _pos("s"),
+    "z0": _any("m"),
+    "w0": _any("m/s"),
+    "depth_limit": _pos("m"),
+}
+ACTUATOR_FIELDS = {
+    "thrust_max": _pos("N", allow_inf=True),
+    "rate_max": _pos("N/s", allow_inf=True),
+    "tau": _nonneg("s"),
+}
+DISTURBANCE_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "sigma": _nonneg("N"),
+    "hold": _pos("s"),
+    "bias": _any("N"),
+    "amplitude": _any("N"),
+    "period": _pos("s"),
+    "phase": _any("rad"),
+    "bound": lambda r, n, d: r.number(n, d, lo=0.0, allow_nan=True, unit="N"),
+}
+REFERENCE_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "kind": lambda r, n, d: r.choice(n, d, ("step", "smooth_step", "sine")),
+    "z_start": _any("m"),
+    "z_final": _any("m"),
+    "t_step": _nonneg("s"),
+    "tau": _pos("s"),
+    "offset": _any("m"),
+    "amplitude": _any("m"),
+    "period": _pos("s"),
+    "phase": _any("rad"),
+}
+SIMULATION_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "dt": _pos("s"),
+    "t_final": _pos("s"),
+    "substeps": lambda r, n, d: r.integer(n, d, lo=1),
+    "backend": lambda r, n, d: r.choice(n, d, ("auto", "python", "c")),
+}
+NOMINAL_FIELDS = {"mass": _pos("kg"), "damping": _nonneg("kg/m"), "disturbance": _any("N")}
+PID_FIELDS = {
+    "kp": _nonneg("N/m"),
+    "ki": _nonneg("N/(m s)"),
+    "kd": _nonneg("N s/m"),
+    "u_limit": _pos("N", allow_inf=True),
+}
+
+
+def _read_terms(r: _Reader, name: str) -> tuple[tuple[str, Any], ...] | None:
+    if not r.has(name):
+        return None
+    v = r.raw(name)
+    if not isinstance(v, dict) or not v:
+        r.fail(name, f"expected a non-empty table of term = parameters, got {_show(v)}")
+        return None
+    from fuzzysmc.fuzzy import membership_from_spec
+
+    out = []
+    for term, params in v.items():
+        try:
+            membership_from_spec(params)
+        except (ValueError, TypeError) as exc:
+            r.fail(f"{name}.{term}", str(exc))
+            continue
+        out.append((term, params))
+    return tuple(out)
+
+
+def _read_tuner(r: _Reader | None, which: str) -> TunerSpec | None:
+    if r is None:
+        return None
+    base = DEFAULT_TUNERS[which]
+    r.expect("inputs", "singletons", "rules", "conjunction", "defuzzifier", "default", "enabled")
+    if r.has("enabled"):
+        en = r.raw("enabled")
+        if not isinstance(en, bool):
+            r.fail("enabled", f"expected true or false, got {_show(en)}")
+        elif not en:
+            r.seen.update(r.data)
+            return None
+    inputs: list[InputSpec] = []
+    in_tab = r.table("inputs")
+    names = tuple(base["inputs"])
+    if in_tab is not None:
+        in_tab.expect(*names)
+    for nm in names:
+        sub = in_tab.table(nm) if in_tab is not None else None
+        half = float(base["inputs"][nm])
+        terms = None
+        if sub is not None:
+            sub.expect("range", "terms")
+            half = sub.number("range", half, lo=0.0, lo_open=True)
+            terms = _read_terms(sub, "terms")
+            sub.finish()
+        inputs.append(InputSpec(nm, half, terms))
+    if in_tab is not None:
+        in_tab.finish()
+    singletons = dict(base["singletons"])
+    if r.has("singletons"):
+        sv = r.raw("singletons")
+        if not isinstance(sv, dict) or not sv:
+            r.fail("singletons", f"expected a non-empty table term = value, got {_show(sv)}")
+        else:
+            user: dict[str, float] = {}
+            for term, val in sv.items():
+                if (
+                    isinstance(val, bool)
+                    or not isinstance(val, int | float)
+                    or not math.isfinite(val)
+                ):
+                    r.fail(f"singletons.{term}", f"expected a finite number, got {_show(val)}")
+                else:
+                    user[term] = float(val)
+            if set(user) == set(singletons) or "rules" in r.data:
+                singletons = user if "rules" in r.data else {**singletons, **user}
+            else:
+                unknown = sorted(set(user) - set(singletons))
+                if unknown:
+                    r.fail(
+                        "singletons",
+                        f"unknown term(s) {', '.join(unknown)} for the default rules "
+                        f"(known: {', '.join(singletons)}); give 'rules' to define new terms",
+                    )
+                singletons.update({k: v for k, v in user.items() if k in singletons})
+    rules: tuple[str, ...] = tuple(base["rules"])
+    if r.has("rules"):
+        rv = r.raw("rules")
+        if not isinstance(rv, list) or not rv:
+            r.fail("rules", f"expected a non-empty array of rule strings, got {_show(rv)}")
+        else:
+            good = []
+            for i, rule in enumerate(rv):
+                if not isinstance(rule, str):
+                    r.fail(f"rules[{i}]", f"expected a rule string, got {_show(rule)}")
+                else:
+                    good.append(rule)
+            rules = tuple(good)
+    conj: Literal["min", "product"] = r.choice("conjunction", "min", ("min", "product"))
+    defz: Literal["weighted_average", "max_aggregation"] = r.choice(
+        "defuzzifier", "weighted_average", ("weighted_average", "max_aggregation")
+    )
+    default = r.number("default", math.nan) if r.has("default") else None
+    r.finish()
+    spec = TunerSpec(
+        inputs=tuple(inputs),
+        output=str(base["output"]),
+        singletons=tuple(singletons.items()),
+        rules=rules,
+        conjunction=conj,
+        defuzzifier=defz,
+        default=default,
+    )
+    _check_tuner(spec, r)
+    return spec
+
+
+def _check_tuner(spec: TunerSpec, r: _Reader) -> None:
+    """Build the FIS once so that rule and term errors surface with their key path."""
+    from fuzzysmc.build import build_fis
+    from fuzzysmc.fuzzy import FuzzyConfigError
+
+    try:
+        build_fis(spec)
+    except FuzzyConfigError as exc:
+        msg = str(exc)
+        if msg.startswith("rules["):
+            idx, _, rest = msg.partition(":")
+            r.problems.append(f"{r.path}.{idx}:{rest}")
+        else:
+            r.problems.append(f"{r.path}: {msg}")
+    except ValueError as exc:
+        r.problems.append(f"{r.path}: {exc}")
+
+
+def _read_controller(r: _Reader | None) -> ControllerSpec:
+    default = ControllerSpec()
+    if r is None:
+        return default
+    r.expect(
+        "kind",
+        "lam",
+        "k",
+        "phi",
+        "eta",
+        "switching",
+        "error",
+        "gating",
+        "nominal",
+        "slope",
+        "intercept",
+        "gain",
+        "pid",
+    )
+    kind = r.choice("kind", default.kind, ("smc", "fsmc", "pid"))
+    lam = r.number("lam", default.lam, lo=0.0, lo_open=True, unit="1/s")
+    k = r.number("k", default.k, lo=0.0, lo_open=True, unit="N")
+    phi = r.number("phi", default.phi, lo=0.0, lo_open=True, unit="m/s")
+    eta = r.number("eta", default.eta, lo=0.0, unit="m/s^2")
+    switching = r.choice("switching", default.switching, ("sat", "sign", "tanh"))
+    error = r.choice("error", default.error, ("z_minus_zd", "zd_minus_z"))
+    gating = r.choice("gating", default.gating, ("current", "initial", "always"))
+    nominal = _read_section(r.table("nominal"), NominalModel, NOMINAL_FIELDS)
+    tuners = {w: _read_tuner(r.table(w), w) for w in ("slope", "intercept", "gain")}
+    pid_tab = r.table("pid")
+    pid = (
+        _read_section(pid_tab, PIDSpec, PID_FIELDS)
+        if pid_tab is not None or kind == "pid"
+        else None
+    )
+    r.finish()
+    active = [w for w, t in tuners.items() if t is not None]
+    if kind == "smc" and active:
+        r.fail("kind", f"'smc' takes no tuners, but {', '.join(active)} given; use kind = 'fsmc'")
+    if kind == "fsmc" and not active:
+        r.fail("kind", "'fsmc' needs at least one of [controller.slope], .intercept or .gain")
+    if kind != "pid" and pid_tab is not None:
+        r.fail("pid", f"only used with kind = 'pid' (kind is {kind!r})")
+    if tuners["slope"] is not None and any(v <= 0.0 for v in tuners["slope"].singleton_values):
+        r.fail("slope.singletons", "every slope singleton must be > 0 1/s (stable sliding line)")
+    if tuners["gain"] is not None and any(v <= 0.0 for v in tuners["gain"].singleton_values):
+        r.fail("gain.singletons", "every hitting-gain singleton must be > 0 N")
+    return ControllerSpec(
+        kind=kind,
+        lam=lam,
+        k=k,
+        phi=phi,
+        eta=eta,
+        switching=switching,
+        error=error,
+        gating=gating,
+        nominal=nominal,
+        slope=tuners["slope"],
+        intercept=tuners["intercept"],
+        gain=tuners["gain"],
+        pid=pid,
+    )
+
+
+TOP_KEYS = (
+    "name",
+    "description",
+    "seed",
+    "plant",
+    "actuator",
+    "disturbance",
+    "reference",
+    "controller",
+    "simulation",
+)
+
+
+def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
+    """Validate plain data (a parsed TOML document) into a :class:`Scenario`.
+
+    Raises
+    ------
+    ScenarioError
+        Listing every problem, each prefixed with its dotted key.
+    """
+    problems: list[str] = []
+    r = _Reader(data, "", problems)
+    r.expect(*TOP_KEYS)
+    name = r.string("name", "custom")
+    description = r.string("description", "")
+    seed = r.integer("seed", 1, lo=0)
+    plant = _read_section(r.table("plant"), DepthPlant, PLANT_FIELDS)
+    actuator = _read_section(r.table("actuator"), Actuator, ACTUATOR_FIELDS)
+    disturbance = _read_section(r.table("disturbance"), Disturbance, DISTURBANCE_FIELDS)
+    reference = _read_section(r.table("reference"), Reference, REFERENCE_FIELDS)
+    controller = _read_controller(r.table("controller"))
+    simulation = _read_section(r.table("simulation"), SimulationSpec, SIMULATION_FIELDS)
+    r.finish()
+    if not problems:
+        timing = simulation.timing
+        if timing.n_steps < 1:
+            problems.append(
+                f"simulation.t_final: {simulation.t_final!r} s is shorter than one control period"
+            )
+        ratio = disturbance.hold / timing.h
+        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+            problems.append(
+                f"disturbance.hold: {disturbance.hold!r} s must be a multiple of the integration "
+                f"step simulation.dt / simulation.substeps = {timing.h!r} s"
+            )
+        if controller.kind == "pid" and controller.pid is None:
+            problems.append("controller.pid: missing")
+    if problems:
+        raise ScenarioError(problems, source)
+    return Scenario(
+        name=name,
+        description=description,
+        seed=seed,
+        plant=plant,
+        actuator=actuator,
+        disturbance=disturbance,
+        reference=reference,
+        controller=controller,
+        simulation=simulation,
+    )
+
+
+def parse_scenario(text: str, source: str = "<string>") -> Scenario:
+    """Parse and validate TOML text."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError([f"malformed TOML: {exc}"], source) from None
+    return scenario_from_dict(data, source)
+
+
+def _shipped_dir() -> Path:
+    return Path(str(importlib.resources.files("fuzzysmc") / "scenarios"))
+
+
+def list_scenarios() -> dict[str, str]:
+    """Shipped scenario names → one-line descriptions."""
+    out: dict[str, str] = {}
+    for p in sorted(_shipped_dir().glob("*.toml")):
+        with p.open("rb") as fh:
+            data = tomllib.load(fh)
+        out[p.stem] = (
+            str(data.get("description", "")).strip().splitlines()[0]
+            if data.get("description")
+            else ""
+        )
+    return out
+
+
+def resolve_scenario_path(name_or_path: str | Path) -> Path:
+    """A shipped scenario name or a file path → the file; raises ScenarioError when neither."""
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.exists():
+        if not p.is_file():
+            raise ScenarioError([f"no such scenario file: {str(p)!r}"])
+        return p
+    shipped = _shipped_dir() / f"{name_or_path}.toml"
+    if shipped.is_file():
+        return shipped
+    names = ", ".join(list_scenarios())
+    raise ScenarioError([f"unknown scenario {str(name_or_path)!r} (shipped: {names})"])
+
+
+def load_scenario(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> Scenario:
+    """Load a shipped scenario by name (``"paper_case1_smc"``) or a TOML file by path.
+
+    Parameters
+    ----------
+    name_or_path
+        Shipped name (see :func:`list_scenarios`) or path to a ``.toml`` file.
+    overrides
+        Dotted keys → values applied before validation, e.g. ``{"disturbance.sigma": 0.0}``.
+
+    Raises
+    ------
+    ScenarioError
+        Malformed TOML, unknown keys, wrong types, non-finite or non-physical values, bad rules.
+    """
+    path = resolve_scenario_path(name_or_path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError([f"cannot read: {exc}"], str(path)) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError([f"malformed TOML: {exc}"], str(path)) from None
+    if overrides:
+        data = _apply_overrides(data, overrides, source=str(path))
+    return scenario_from_dict(data, str(path))
+
+
+def _apply_overrides(
+    data: Mapping[str, Any], overrides: Mapping[str, Any], source: str = ""
+) -> dict[str, Any]:
+    out = copy.deepcopy(dict(data))
+    problems = []
+    for dotted, value in overrides.items():
+        parts = dotted.split(".")
+        if not all(parts):
+            problems.append(f"{dotted}: malformed override key")
+            continue
+        node: Any = out
+        ok = True
+        for i, part in enumerate(parts[:-1]):
+            nxt = node.get(part)
+            if nxt is None:
+                nxt = node[part] = {}
+            if not isinstance(nxt, dict):
+                problems.append(f"{dotted}: {'.'.join(parts[: i + 1])} is not a table")
+                ok = False
+                break
+            node = nxt
+        if ok:
+            node[parts[-1]] = value
+    if problems:
+        raise ScenarioError(problems, source)
+    return out
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``"key.path=value"`` → ``("key.path", value)``; the value is read as TOML (``30``, ``"tanh"``,
+    ``inf``, ``[1, 2]``), and a bare word that is not TOML is taken as a string."""
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ScenarioError([f"--set {text!r}: expected key=value"])
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def scenario_fields() -> dict[str, tuple[str, ...]]:
+    """The keys each section accepts (for docs and ``--set`` help)."""
+    return {
+        "plant": tuple(f.name for f in fields(DepthPlant)),
+        "actuator": tuple(f.name for f in fields(Actuator)),
+        "disturbance": tuple(f.name for f in fields(Disturbance)),
+        "reference": tuple(f.name for f in fields(Reference)),
+        "controller": tuple(f.name for f in fields(ControllerSpec)),
+        "simulation": tuple(f.name for f in fields(SimulationSpec)),
+    }

@@ -1,0 +1,103 @@
+"""Theorem 1 gain check: the hitting gain the sliding condition needs, against the design's K.
+
+For ``e = z - z_d`` (the other convention only flips signs) the true plant gives, with the law of Eq. (12),
+
+    m s' = (c_hat - c) w|w| + (d_hat - d) + (m_hat - m)(zd_ddot - lam e_dot) - K sat(s/φ),
+
+so outside the boundary layer ``s s' <= -η |s|`` holds whenever
+
+    K >= Δc w_max² + δ + Δm a_max + m_max η,
+
+with ``Δc = max|c - c_hat|``, ``Δm = max|m - m_hat|`` over the parameter bounds (Assumptions 1–2),
+``δ`` the disturbance bound (Assumption 3), ``w_max`` a bound on the heave speed and ``a_max`` on
+``|zd_ddot - lam e_dot|``. We estimate ``w_max = |w0| + v_ref + lam_max · scale`` (the speed of sliding
+from the initial error) and ``a_max = a_ref + lam_max (w_max + v_ref)``; these are estimates, not proofs.
+
+An over-estimated damping (``c_hat > c``) turns the cancellation term into positive feedback ∝ w²: with a
+short K the speed can grow without bound in finite time (``c_hat w² / m`` blows up like ``1/(t* - t)``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from fuzzysmc.scenario import Scenario
+
+__all__ = ["GainCheck", "check_gain"]
+
+
+@dataclass(frozen=True, slots=True)
+class GainCheck:
+    """Outcome of the Theorem 1 check (all forces in N)."""
+
+    k_required: float
+    k_available: float
+    damping_term: float
+    disturbance_term: float
+    mass_term: float
+    margin_term: float
+    w_max: float  # m/s
+    damping_overestimated: bool
+
+    @property
+    def ok(self) -> bool:
+        """True when the smallest hitting gain the controller can use meets the requirement."""
+        return self.k_available >= self.k_required
+
+    def messages(self) -> list[str]:
+        """Warnings for the user (empty when the check passes)."""
+        out = []
+        if not self.ok:
+            out.append(
+                f"controller.k: the smallest hitting gain {self.k_available:.3g} N is below the "
+                f"{self.k_required:.3g} N the sliding condition (Theorem 1) needs: damping mismatch "
+                f"{self.damping_term:.3g} N + disturbance bound {self.disturbance_term:.3g} N + mass "
+                f"mismatch {self.mass_term:.3g} N + margin m·eta {self.margin_term:.3g} N "
+                f"(heave speed estimate {self.w_max:.3g} m/s); sliding is not guaranteed"
+            )
+        if self.damping_overestimated:
+            out.append(
+                "controller.nominal.damping: exceeds the plant's damping somewhere in its bounds; the "
+                "cancellation term then acts as positive feedback proportional to w^2 and can diverge "
+                "in finite time if K is short"
+            )
+        return out
+
+
+def check_gain(sc: Scenario) -> GainCheck:
+    """Evaluate the Theorem 1 requirement for scenario ``sc`` (see the module docstring)."""
+    c = sc.controller
+    nm = c.nominal
+    m_lo, m_hi = sc.plant.mass_bounds
+    c_lo, c_hi = sc.plant.damping_bounds
+    d_mass = max(abs(m_hi - nm.mass), abs(m_lo - nm.mass))
+    d_damp = max(abs(c_hi - nm.damping), abs(c_lo - nm.damping))
+    lam_max = max(c.slope.singleton_values) if c.slope is not None else c.lam
+    ref = sc.reference
+    w_max = abs(sc.plant.w0) + ref.peak_speed + lam_max * ref.scale
+    if ref.kind == "step":
+        w_max = abs(sc.plant.w0) + lam_max * (abs(ref.z_final - sc.plant.z0))
+    a_max = ref.peak_acceleration + lam_max * (w_max + ref.peak_speed)
+    dist = sc.disturbance.effective_bound()
+    if nm.disturbance != 0.0:
+        dist = dist + abs(nm.disturbance)
+    damping_term = d_damp * w_max * w_max
+    mass_term = d_mass * a_max
+    margin = m_hi * c.eta
+    k_req = damping_term + dist + mass_term + margin
+    if c.kind == "pid":
+        k_avail = float("inf")
+    elif c.gain is not None:
+        k_avail = min(c.gain.singleton_values)
+    else:
+        k_avail = c.k
+    return GainCheck(
+        k_required=k_req,
+        k_available=k_avail,
+        damping_term=damping_term,
+        disturbance_term=dist,
+        mass_term=mass_term,
+        margin_term=margin,
+        w_max=w_max,
+        damping_overestimated=nm.damping > c_lo and c.kind != "pid",
+    )
