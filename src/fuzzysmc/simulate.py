@@ -190,6 +190,9 @@ def simulate_runs(
     n_valid = np.full(n_runs, n_steps, dtype=np.int64)
     controller.reset(n_runs)
     h2, h6 = 0.5 * h, h / 6.0
+    # Time-invariant plant, no lag, no sinusoid, one hold period: the same operations, fewer calls.
+    hold0 = int(holds[0])
+    fast = not (any_lag or any_sine or vary_m or vary_c) and bool(np.all(holds == hold0))
 
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(n_steps):
@@ -213,24 +216,34 @@ def simulate_runs(
                 if name not in sig_log:
                     sig_log[name] = np.full((n_runs, n_steps), np.nan)
                 sig_log[name][:, k] = val
-            for i in range(sub):
-                ts = t + i * h
-                nz = noise_mat[rows, (j0 + i) // holds]
-                k1w, k1u = deriv(ts, w, ua, u_s, nz)
-                k1z = w
-                w2, u2 = w + h2 * k1w, ua + h2 * k1u
-                k2w, k2u = deriv(ts + h2, w2, u2, u_s, nz)
-                k2z = w2
-                w3, u3 = w + h2 * k2w, ua + h2 * k2u
-                k3w, k3u = deriv(ts + h2, w3, u3, u_s, nz)
-                k3z = w3
-                w4, u4 = w + h * k3w, ua + h * k3u
-                k4w, k4u = deriv(ts + h, w4, u4, u_s, nz)
-                k4z = w4
-                z = z + h6 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z)
-                w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
-                if any_lag:
-                    ua = ua + h6 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
+            if fast:
+                for i in range(sub):
+                    col = (j0 + i) // hold0
+                    d_sub = bias + noise_mat[:, col]
+                    k1w = (u_s - c0 * w * np.abs(w) - d_sub) / m0
+                    w2 = w + h2 * k1w
+                    k2w = (u_s - c0 * w2 * np.abs(w2) - d_sub) / m0
+                    w3 = w + h2 * k2w
+                    k3w = (u_s - c0 * w3 * np.abs(w3) - d_sub) / m0
+                    w4 = w + h * k3w
+                    k4w = (u_s - c0 * w4 * np.abs(w4) - d_sub) / m0
+                    z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
+                    w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+            else:
+                for i in range(sub):
+                    ts = t + i * h
+                    nz = noise_mat[rows, (j0 + i) // holds]
+                    k1w, k1u = deriv(ts, w, ua, u_s, nz)
+                    w2, u2 = w + h2 * k1w, ua + h2 * k1u
+                    k2w, k2u = deriv(ts + h2, w2, u2, u_s, nz)
+                    w3, u3 = w + h2 * k2w, ua + h2 * k2u
+                    k3w, k3u = deriv(ts + h2, w3, u3, u_s, nz)
+                    w4, u4 = w + h * k3w, ua + h * k3u
+                    k4w, k4u = deriv(ts + h, w4, u4, u_s, nz)
+                    z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
+                    w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+                    if any_lag:
+                        ua = ua + h6 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
             bad = active & ~(np.isfinite(z) & np.isfinite(w) & (np.abs(z) <= limit))
             if bad.any():
                 n_valid[bad] = k + 1

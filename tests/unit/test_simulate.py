@@ -116,3 +116,18 @@ def test_nan_measurement_gives_zero_command() -> None:
     assert np.all(sig["nonfinite"] == 1.0)
     for v in sig.values():
         assert np.all(np.isfinite(v))
+
+
+def test_fast_path_equals_general_path() -> None:
+    """Runs with different hold periods take the general integrator; alone, each takes the fast one.
+
+    Both must give bit-identical traces (they perform the same floating-point operations).
+    """
+    base = fuzzysmc.load_scenario("paper_case1_fsmc_slope", overrides={"simulation.t_final": 6.0})
+    a = base.with_overrides({"disturbance.hold": 0.1})
+    b = base.with_overrides({"disturbance.hold": 0.2, "seed": 7})
+    mixed = fuzzysmc.simulate_many([a, b], backend="python")
+    for sc, res in zip((a, b), mixed, strict=True):
+        alone = fuzzysmc.simulate(sc, backend="python")
+        np.testing.assert_array_equal(res.z, alone.z)
+        np.testing.assert_array_equal(res.w, alone.w)

@@ -1,0 +1,34 @@
+"""Every example runs (short horizons) and produces sane numbers."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+from types import ModuleType
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def _load(name: str) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_compare_example() -> None:
+    out = _load("compare_smc_fsmc").main(8.0)
+    assert set(out) == {"SMC", "FSMC(slope+intercept+gain)"}
+    assert all(m.iae > 0 for m in out.values())
+
+
+def test_custom_controller_example() -> None:
+    m = _load("custom_controller").main(20.0)
+    assert m.iae > 0 and m.status == "never_reached"  # a PD law has no sliding surface
+
+
+def test_every_example_is_tested() -> None:
+    names = {p.stem for p in EXAMPLES.glob("*.py")}
+    tested = {"compare_smc_fsmc", "custom_controller"}
+    assert names == tested, names - tested
