@@ -1,0 +1,19 @@
+# Native part of the Python package: builds the C99 runtime as a shared library that
+# fuzzysmc.cbackend loads with ctypes (no Python C API, so one wheel serves every CPython 3).
+cmake_minimum_required(VERSION 3.15)
+project(fuzzysmc_native LANGUAGES C)
+
+set(FSMC_BUILD_SHARED_SIM ON CACHE BOOL "" FORCE)
+set(FSMC_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+set(FSMC_INSTALL OFF CACHE BOOL "" FORCE)
+# A user's compiler may warn where ours does not; the runtime's own CI builds use -Werror.
+set(FSMC_WERROR OFF CACHE BOOL "" FORCE)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_subdirectory(runtime)
+
+install(TARGETS fsmc_sim_shared
+  LIBRARY DESTINATION fuzzysmc/_lib
+  RUNTIME DESTINATION fuzzysmc/_lib
+  ARCHIVE DESTINATION fuzzysmc/_lib)

@@ -1,0 +1,308 @@
+/*
+ * fsmc/sim.h - host-only closed-loop simulation (library fsmc_sim; not for the vehicle).
+ *
+ * Implements the closed-loop contract of docs/architecture.md: plant (Eq. 11 with quadratic
+ * damping and time-varying m, c), actuator (rate limit, saturation, first-order lag),
+ * disturbance (bias + sinusoid + held pre-drawn noise), references, RK4 with the command held
+ * over each control period (zero-order hold), divergence detection, online metrics, and the batch
+ * entry point fsmc_sim_batch that runs N independent runs with one controller configuration.
+ * The floating-point order follows docs/architecture.md and the Python reference
+ * (fuzzysmc.simulate) operation by operation, so that both agree to the last bit where libm does.
+ *
+ * Every struct here is plain data (fsmc_real_t, int32_t, int64_t, pointers) so that it can be
+ * mirrored by a numpy structured dtype and filled without per-step Python calls. Nothing here
+ * allocates or keeps global state: all functions are re-entrant, and fsmc_sim_batch may be called
+ * concurrently from several threads on disjoint runs / output rows.
+ */
+#ifndef FSMC_SIM_H
+#define FSMC_SIM_H
+
+#include "fsmc/pid.h"
+#include "fsmc/smc.h"
+#include "fsmc/types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FSMC_SIM_ABI_VERSION 1
+
+/* ---------------------------------------------------------------- references */
+
+typedef enum { FSMC_REF_STEP = 0, FSMC_REF_SMOOTH_STEP = 1, FSMC_REF_SINE = 2 } fsmc_ref_kind_t;
+
+/*
+ * step(z_start, z_final, t_step): z_d = z_start for t < t_step, else z_final; derivatives 0.
+ * smooth_step(z_start, z_final, t_step, tau), critically damped 2nd-order prefilter; for
+ *   t >= t_step with tp = (t - t_step)/tau, D = z_final - z_start, E = exp(-tp):
+ *   z_d = z_start + D (1 - (1 + tp) E),  zd_dot = D tp E / tau,  zd_ddot = D (1 - tp) E / tau^2
+ *   (products left to right); before t_step z_start with zero derivatives.
+ * sine(offset, amplitude, period, phase): om = 2 pi / period, a = om t + phase,
+ *   z_d = offset + A sin(a), zd_dot = A om cos(a), zd_ddot = (-A) om om sin(a).
+ * Units: m, s, rad.
+ */
+typedef struct {
+    int32_t kind;          /* fsmc_ref_kind_t */
+    fsmc_real_t z_start;   /* m   (steps) */
+    fsmc_real_t z_final;   /* m   (steps) */
+    fsmc_real_t t_step;    /* s   (steps) */
+    fsmc_real_t tau;       /* s   (smooth_step, > 0) */
+    fsmc_real_t offset;    /* m   (sine) */
+    fsmc_real_t amplitude; /* m   (sine) */
+    fsmc_real_t period;    /* s   (sine, > 0) */
+    fsmc_real_t phase;     /* rad (sine) */
+} fsmc_ref_t;
+
+fsmc_status_t fsmc_ref_check(const fsmc_ref_t *ref);
+void fsmc_ref_eval(const fsmc_ref_t *ref, fsmc_real_t t, fsmc_real_t *z_d, fsmc_real_t *zd_dot,
+                   fsmc_real_t *zd_ddot);
+/* |z_final - z_start| for steps, |amplitude| for the sine (the 2 % band is 0.02 * scale). */
+fsmc_real_t fsmc_ref_scale(const fsmc_ref_t *ref);
+
+/* ---------------------------------------------------------------- plant, Eq. (11) */
+
+/*
+ * m(t) w' = u_a - c(t) w|w| - d(t),  z' = w,  with
+ * m(t) = m0 (1 + a_m sin(2 pi t / T_m)),  c(t) = c0 (1 + a_c sin(2 pi t / T_c)).
+ */
+typedef struct {
+    fsmc_real_t mass;           /* kg, m0 incl. added mass (> 0) */
+    fsmc_real_t damping;        /* kg/m, c0 quadratic heave damping (>= 0) */
+    fsmc_real_t mass_amp;       /* a_m, relative (|a_m| < 1) */
+    fsmc_real_t mass_period;    /* s, T_m (> 0 when a_m != 0) */
+    fsmc_real_t damping_amp;    /* a_c, relative */
+    fsmc_real_t damping_period; /* s, T_c (> 0 when a_c != 0) */
+} fsmc_plant_t;
+
+/* ---------------------------------------------------------------- actuator */
+
+/* u_r = clamp(u_c, u_prev - rate_max dt, u_prev + rate_max dt); u_s = clamp(u_r, +-thrust_max);
+ * u_prev = u_s; lag u_a' = (u_s - u_a) * (1/tau) integrated with the plant when tau > 0. */
+typedef struct {
+    fsmc_real_t rate_max;   /* N/s (>= 0, +Inf = no rate limit) */
+    fsmc_real_t thrust_max; /* N   (>= 0, +Inf = no saturation) */
+    fsmc_real_t tau;        /* s   (>= 0, 0 = no lag: u_a = u_s) */
+} fsmc_actuator_cfg_t;
+
+typedef struct {
+    fsmc_actuator_cfg_t cfg;
+    fsmc_real_t u_prev; /* N, previous saturated command */
+} fsmc_actuator_t;
+
+fsmc_status_t fsmc_actuator_init(fsmc_actuator_t *obj, const fsmc_actuator_cfg_t *cfg);
+void fsmc_actuator_reset(fsmc_actuator_t *obj);
+/* Steps 1-2 for a control period dt [s]; returns u_s [N]. */
+fsmc_real_t fsmc_actuator_step(fsmc_actuator_t *obj, fsmc_real_t u_c, fsmc_real_t dt);
+
+/* ---------------------------------------------------------------- disturbance */
+
+/* d(t) = (bias + amplitude sin(2 pi t / period + phase)) + noise   [N]; the noise sample
+ * noise[j / hold_steps] of integration sub-step j is passed in by the caller. */
+typedef struct {
+    fsmc_real_t bias;      /* N */
+    fsmc_real_t amplitude; /* N */
+    fsmc_real_t period;    /* s (> 0 when amplitude != 0) */
+    fsmc_real_t phase;     /* rad */
+} fsmc_dist_t;
+
+fsmc_real_t fsmc_dist_eval(const fsmc_dist_t *dist, fsmc_real_t t, fsmc_real_t noise);
+
+/* ---------------------------------------------------------------- integration */
+
+/* x = (z, w, u_a); dx = x'. With tau == 0 the lag state is ignored (dx[2] = 0) and the force
+ * is u_s; with tau > 0 the force is x[2]:
+ *   dx = (w, (force - c(t) w |w| - d(t)) / m(t), (u_s - u_a) * (1 / tau)). */
+void fsmc_plant_deriv(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                      fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u_s, fsmc_real_t noise,
+                      fsmc_real_t dx[3]);
+
+/* One classical RK4 step of size h [s] from time t, stage times t, t+h/2, t+h/2, t+h:
+ *   x_new = x + (h/6) (k1 + 2 k2 + 2 k3 + k4),  stage states x + (h/2) k1, x + (h/2) k2,
+ *   x + h k3. u_s and the noise sample are held over the step. */
+void fsmc_plant_rk4(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                    fsmc_real_t t, fsmc_real_t h, fsmc_real_t u_s, fsmc_real_t noise,
+                    fsmc_real_t x[3]);
+
+/* ---------------------------------------------------------------- metrics */
+
+typedef enum {
+    FSMC_METRIC_OK = 0,
+    FSMC_METRIC_NEVER_REACHED = 1,
+    FSMC_METRIC_DIVERGED = 2
+} fsmc_metric_status_t;
+
+/* Metrics of docs/architecture.md over the valid samples; NaN for times that never happen. */
+typedef struct {
+    fsmc_real_t t_reach;               /* s, first t_k with |s_k| <= phi */
+    fsmc_real_t t_reach_nominal;       /* s, same on s_nom */
+    fsmc_real_t t_band;                /* s, first t_k with |e_k| <= 0.02 scale */
+    fsmc_real_t t_settle;              /* s, t after the last sample outside the band */
+    fsmc_real_t overshoot_pct;         /* %, steps only (NaN for the sine) */
+    fsmc_real_t iae;                   /* m s */
+    fsmc_real_t ise;                   /* m^2 s */
+    fsmc_real_t itae;                  /* m s^2 */
+    fsmc_real_t rms_after_reach;       /* m */
+    fsmc_real_t max_error_after_reach; /* m */
+    fsmc_real_t effort;                /* N s, sum |u_s| dt */
+    fsmc_real_t chattering;            /* N/s, sum_{k>=1} |u_k - u_{k-1}| / (n dt) */
+    fsmc_real_t u_peak;                /* N */
+    fsmc_real_t w_peak;                /* m/s */
+    int32_t status;                    /* fsmc_metric_status_t */
+} fsmc_sim_metrics_t;
+
+/* Online accumulator: push the valid samples in order, then finish. The result equals the
+ * metrics computed from the full trace with sequential sums in sample order. */
+typedef struct {
+    fsmc_real_t dt, phi, band, sgn_delta, z_final, abs_delta;
+    int32_t is_step;
+    int32_t reached, reached_nominal, banded;
+    int64_t n;        /* samples pushed */
+    int64_t last_out; /* index of the last sample outside the band, -1 if none */
+    int64_t n_after;  /* samples with k >= k_reach */
+    fsmc_real_t t_reach, t_reach_nominal, t_band;
+    fsmc_real_t sum_abs_e, sum_sq_e, sum_t_abs_e, sum_abs_u, sum_du, u_last;
+    fsmc_real_t sum_sq_after, max_after, os_max, u_peak, w_peak;
+} fsmc_metrics_acc_t;
+
+/* phi [m/s] is the controller's boundary layer (NaN for PID: t_reach never happens). */
+void fsmc_metrics_init(fsmc_metrics_acc_t *acc, fsmc_real_t dt, fsmc_real_t phi,
+                       const fsmc_ref_t *ref);
+void fsmc_metrics_push(fsmc_metrics_acc_t *acc, fsmc_real_t z, fsmc_real_t z_d, fsmc_real_t w,
+                       fsmc_real_t u_s, fsmc_real_t s, fsmc_real_t s_nom);
+void fsmc_metrics_finish(const fsmc_metrics_acc_t *acc, int32_t diverged,
+                         fsmc_sim_metrics_t *out);
+
+/* ---------------------------------------------------------------- batch */
+
+typedef enum { FSMC_CTRL_SMC = 0, FSMC_CTRL_PID = 1 } fsmc_ctrl_kind_t;
+
+/* Controller shared by all runs of a batch; pid.dt is replaced by the simulation dt. */
+typedef struct {
+    int32_t kind; /* fsmc_ctrl_kind_t */
+    fsmc_smc_cfg_t smc;
+    fsmc_pid_cfg_t pid;
+} fsmc_sim_ctrl_cfg_t;
+
+typedef struct {
+    int64_t n_steps;  /* control steps, n = round(t_final / dt) (>= 1) */
+    fsmc_real_t dt;   /* s, control period (> 0) */
+    int32_t substeps; /* RK4 steps per control period, h = dt / substeps (>= 1) */
+    int32_t decimate; /* traces keep samples k = 0, M, 2M, ... (M >= 1; 1 = full traces) */
+} fsmc_sim_cfg_t;
+
+/* One run: everything that may differ between the runs of a batch. */
+typedef struct {
+    fsmc_plant_t plant;
+    fsmc_actuator_cfg_t actuator;
+    fsmc_dist_t dist;
+    fsmc_ref_t ref;
+    fsmc_real_t z0;            /* m, initial depth */
+    fsmc_real_t w0;            /* m/s, initial heave velocity */
+    fsmc_real_t depth_limit;   /* m, |z| > depth_limit -> diverged (+Inf = off) */
+    int64_t hold_steps;        /* sub-steps per noise sample, round(hold / h) (>= 1) */
+    int64_t n_noise;           /* length of noise; 0 = no noise term */
+    const fsmc_real_t *noise;  /* N, pre-drawn samples, >= fsmc_sim_noise_needed() if used */
+} fsmc_sim_run_t;
+
+/* Logged signals (docs/architecture.md, simulator step 5), index into fsmc_sim_out_t.trace. */
+typedef enum {
+    FSMC_SIG_Z = 0,   /* m */
+    FSMC_SIG_W,       /* m/s */
+    FSMC_SIG_Z_D,     /* m */
+    FSMC_SIG_ZD_DOT,  /* m/s */
+    FSMC_SIG_U_C,     /* N, controller command */
+    FSMC_SIG_U_S,     /* N, rate-limited and saturated command */
+    FSMC_SIG_U_A,     /* N, actuator force at t_k */
+    FSMC_SIG_D,       /* N, disturbance at t_k */
+    FSMC_SIG_S,       /* m/s */
+    FSMC_SIG_S_NOM,   /* m/s */
+    FSMC_SIG_LAM,     /* 1/s */
+    FSMC_SIG_GAMMA,   /* m/s */
+    FSMC_SIG_K,       /* N */
+    FSMC_SIG_U_EQ,    /* N */
+    FSMC_SIG_U_SW,    /* N */
+    FSMC_SIM_N_SIGNALS
+} fsmc_signal_t;
+
+typedef enum { FSMC_RUN_OK = 0, FSMC_RUN_DIVERGED = 1, FSMC_RUN_INVALID = 2 } fsmc_run_status_t;
+
+/*
+ * Caller-preallocated outputs. Every pointer may be NULL (not recorded).
+ * trace[sig] : n_runs x n_out, row-major (run r, sample o at [r * n_out + o]), where
+ *              n_out = fsmc_sim_n_out(cfg) and sample o is control step k = o * decimate;
+ *              samples at or after n_valid are NaN.
+ * metrics    : n_runs, status : n_runs (fsmc_run_status_t), n_valid : n_runs.
+ */
+typedef struct {
+    fsmc_real_t *trace[FSMC_SIM_N_SIGNALS];
+    fsmc_sim_metrics_t *metrics;
+    int32_t *status;
+    int64_t *n_valid;
+} fsmc_sim_out_t;
+
+/* ceil(n_steps / decimate): samples per run in each trace. */
+int64_t fsmc_sim_n_out(const fsmc_sim_cfg_t *cfg);
+/* Noise samples a run reads: (n_steps * substeps - 1) / hold_steps + 1. */
+int64_t fsmc_sim_noise_needed(const fsmc_sim_cfg_t *cfg, int64_t hold_steps);
+
+/* Validate one run against cfg (FSMC_OK or FSMC_ERR_CONFIG). */
+fsmc_status_t fsmc_sim_run_check(const fsmc_sim_cfg_t *cfg, const fsmc_sim_run_t *run);
+
+/*
+ * Run n_runs independent closed loops with the same controller configuration. All inputs are
+ * validated first: on FSMC_ERR_CONFIG nothing is simulated and status[r] (if given) is
+ * FSMC_RUN_INVALID for each bad run and FSMC_RUN_OK for the others. Otherwise every run is
+ * simulated and FSMC_OK is returned; a diverged run is not an error (status FSMC_RUN_DIVERGED).
+ */
+fsmc_status_t fsmc_sim_batch(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_cfg_t *cfg,
+                             const fsmc_sim_run_t *runs, int64_t n_runs,
+                             const fsmc_sim_out_t *out);
+
+/* A single run: fsmc_sim_batch with n_runs = 1. */
+fsmc_status_t fsmc_sim_run(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_cfg_t *cfg,
+                           const fsmc_sim_run_t *run, const fsmc_sim_out_t *out);
+
+/* ---------------------------------------------------------------- open-loop helpers (parity) */
+
+/* y[i] = fsmc_fis_eval(fis, x + i * n_inputs) for i < n (x is n x n_inputs row-major). */
+fsmc_status_t fsmc_fis_eval_many(const fsmc_fis_t *fis, int64_t n, const fsmc_real_t *x,
+                                 fsmc_real_t *y);
+
+/* Columns of fsmc_sim_ctrl_replay's output (u plus the controller signals). */
+typedef enum {
+    FSMC_REPLAY_U = 0,
+    FSMC_REPLAY_S,
+    FSMC_REPLAY_S_NOM,
+    FSMC_REPLAY_LAM,
+    FSMC_REPLAY_GAMMA,
+    FSMC_REPLAY_K,
+    FSMC_REPLAY_U_EQ,
+    FSMC_REPLAY_U_SW,
+    FSMC_REPLAY_N_COLS
+} fsmc_replay_col_t;
+
+/* Step one fresh controller through n given inputs (rows of in: t, z, w, z_d, zd_dot, zd_ddot);
+ * out is n x FSMC_REPLAY_N_COLS, step_status (may be NULL) receives each step's status.
+ * PID rows carry NaN signals. */
+fsmc_status_t fsmc_sim_ctrl_replay(const fsmc_sim_ctrl_cfg_t *ctrl, int64_t n,
+                                   const fsmc_real_t *in, fsmc_real_t *out,
+                                   int32_t *step_status);
+
+/* ---------------------------------------------------------------- ABI description */
+
+typedef struct {
+    int32_t abi_version; /* FSMC_SIM_ABI_VERSION */
+    int32_t real_size;   /* sizeof(fsmc_real_t): 8 double, 4 float */
+    int32_t max_inputs, max_terms, max_rules, n_signals;
+    int32_t sizeof_fis, sizeof_smc_cfg, sizeof_pid_cfg, sizeof_ctrl_cfg, sizeof_sim_cfg;
+    int32_t sizeof_run, sizeof_out, sizeof_metrics;
+} fsmc_sim_abi_t;
+
+/* Fill *abi (lets a foreign-function wrapper verify its struct mirrors). */
+void fsmc_sim_abi(fsmc_sim_abi_t *abi);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FSMC_SIM_H */

@@ -1,0 +1,90 @@
+/*
+ * fsmc/smc.h - sliding mode depth controller, conventional or fuzzy-tuned (paper Eqs. 2, 6, 9,
+ * 12; Tables 1-2; Section 4), as ONE controller: each of the three tuners is switched on by a
+ * non-NULL FIS pointer in the configuration.
+ *
+ * Error convention sigma = +1: e = z - z_d (Slotine and Li); sigma = -1: e = z_d - z.
+ *   e     = sigma (z - z_d),          e_dot = sigma (w - zd_dot)              [m, m/s]
+ *   lam   = lam0    or slope FIS(e, e_dot)                        [1/s]  Table 1
+ *   gamma = 0       or gate * intercept FIS(e, e_dot)             [m/s]  Table 2
+ *   s     = e_dot + lam e + gamma                                 [m/s]  Eqs. 2, 9
+ *   s_nom = e_dot + lam0 e                                        [m/s]  fixed nominal surface
+ *   k     = k0      or gain FIS(s)                                [N]    Section 4
+ *   u_eq  = c_hat w|w| + d_hat + m_hat (zd_ddot - sigma lam e_dot)   [N]
+ *   u_sw  = -sigma k sw(s / phi)                                  [N]
+ *   u     = u_eq + u_sw                                           [N]    Eq. 12
+ * Gate of the intercept tuner: CURRENT -> 1 if e*e_dot > 0 else 0 (every step); INITIAL -> the
+ * CURRENT value of the first step after init/reset, held; ALWAYS -> 1.
+ */
+#ifndef FSMC_SMC_H
+#define FSMC_SMC_H
+
+#include "fsmc/fis.h"
+#include "fsmc/surface.h"
+#include "fsmc/types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { FSMC_GATE_CURRENT = 0, FSMC_GATE_INITIAL = 1, FSMC_GATE_ALWAYS = 2 } fsmc_gate_t;
+
+typedef struct {
+    fsmc_real_t sigma;   /* error convention, +1 or -1 */
+    fsmc_real_t lam0;    /* 1/s, nominal slope (> 0) */
+    fsmc_real_t phi;     /* m/s, boundary-layer thickness (> 0) */
+    fsmc_real_t k0;      /* N, switching gain when the gain tuner is off (>= 0) */
+    fsmc_real_t m_hat;   /* kg, model mass incl. added mass (> 0), Eq. 12 */
+    fsmc_real_t c_hat;   /* kg/m, model quadratic damping (>= 0), Eq. 12 */
+    fsmc_real_t d_hat;   /* N, model disturbance (finite), Eq. 12 */
+    int32_t switching;   /* fsmc_switch_t */
+    int32_t gating;      /* fsmc_gate_t, intercept tuner only */
+    const fsmc_fis_t *slope;     /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = lam0) */
+    const fsmc_fis_t *intercept; /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
+    const fsmc_fis_t *gain;      /* 1 input (s) -> k [N], or NULL (k = k0) */
+} fsmc_smc_cfg_t;
+
+/* Controller object (caller-owned; the FIS data it points to must outlive it). */
+typedef struct {
+    fsmc_smc_cfg_t cfg;
+    fsmc_real_t neg_sigma; /* -sigma, precomputed */
+    int32_t share_inputs;  /* slope and intercept FIS have identical inputs: fuzzify once */
+    int32_t started;       /* a finite step has been taken since init/reset */
+    int32_t gate_latched;  /* INITIAL gate value (0/1) once started */
+} fsmc_smc_t;
+
+/* Output of one step: the command and the signals logged by the simulator. */
+typedef struct {
+    fsmc_real_t u;     /* N, command (0 on non-finite input) */
+    fsmc_real_t s;     /* m/s, own surface */
+    fsmc_real_t s_nom; /* m/s, nominal surface e_dot + lam0 e */
+    fsmc_real_t lam;   /* 1/s */
+    fsmc_real_t gamma; /* m/s */
+    fsmc_real_t k;     /* N */
+    fsmc_real_t u_eq;  /* N */
+    fsmc_real_t u_sw;  /* N */
+} fsmc_smc_out_t;
+
+/* Validate cfg (including each FIS with fsmc_fis_check and its input count) and reset.
+ * Returns FSMC_OK, FSMC_ERR_NULL or FSMC_ERR_CONFIG (obj untouched on error). */
+fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg);
+
+/* Forget the run history (INITIAL gate). */
+void fsmc_smc_reset(fsmc_smc_t *obj);
+
+/*
+ * One control step at time t [s] with measured depth z [m], heave velocity w [m/s] and the
+ * reference z_d [m], zd_dot [m/s], zd_ddot [m/s^2]. Writes *out and returns FSMC_OK.
+ * If any argument is NaN/Inf, or the computed command is not finite: out->u = u_eq = u_sw = 0,
+ * the other signals are NaN, the state is left unchanged and FSMC_ERR_NONFINITE is returned.
+ * t is only checked (the control law is time invariant).
+ */
+fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_real_t w,
+                            fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
+                            fsmc_smc_out_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FSMC_SMC_H */

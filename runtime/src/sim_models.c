@@ -1,0 +1,180 @@
+/*
+ * Host-side models of the closed loop (docs/architecture.md "Plant", "Actuator", "Disturbance",
+ * "References"): every expression is evaluated left to right as written there, so that the
+ * Python reference and this file round identically.
+ */
+#include "fsmc/sim.h"
+
+static int fsmc_isnan_(fsmc_real_t x) { return x != x; }
+
+/* ---------------------------------------------------------------- references */
+
+fsmc_status_t fsmc_ref_check(const fsmc_ref_t *ref)
+{
+    if (ref == 0) {
+        return FSMC_ERR_NULL;
+    }
+    switch (ref->kind) {
+    case FSMC_REF_STEP:
+        return (isfinite(ref->z_start) && isfinite(ref->z_final) && isfinite(ref->t_step))
+                   ? FSMC_OK
+                   : FSMC_ERR_CONFIG;
+    case FSMC_REF_SMOOTH_STEP:
+        return (isfinite(ref->z_start) && isfinite(ref->z_final) && isfinite(ref->t_step) &&
+                isfinite(ref->tau) && ref->tau > FSMC_R(0.0))
+                   ? FSMC_OK
+                   : FSMC_ERR_CONFIG;
+    case FSMC_REF_SINE:
+        return (isfinite(ref->offset) && isfinite(ref->amplitude) && isfinite(ref->period) &&
+                ref->period > FSMC_R(0.0) && isfinite(ref->phase))
+                   ? FSMC_OK
+                   : FSMC_ERR_CONFIG;
+    default:
+        return FSMC_ERR_CONFIG;
+    }
+}
+
+void fsmc_ref_eval(const fsmc_ref_t *ref, fsmc_real_t t, fsmc_real_t *z_d, fsmc_real_t *zd_dot,
+                   fsmc_real_t *zd_ddot)
+{
+    if (ref->kind == FSMC_REF_SINE) {
+        const fsmc_real_t om = FSMC_TWO_PI / ref->period; /* rad/s */
+        const fsmc_real_t arg = om * t + ref->phase;       /* rad */
+        const fsmc_real_t sa = FSMC_SIN(arg);
+        *z_d = ref->offset + ref->amplitude * sa;
+        *zd_dot = ref->amplitude * om * FSMC_COS(arg);
+        *zd_ddot = (-ref->amplitude) * om * om * sa;
+        return;
+    }
+    if (t < ref->t_step) {
+        *z_d = ref->z_start;
+        *zd_dot = FSMC_R(0.0);
+        *zd_ddot = FSMC_R(0.0);
+        return;
+    }
+    if (ref->kind == FSMC_REF_SMOOTH_STEP) {
+        const fsmc_real_t tp = (t - ref->t_step) / ref->tau; /* dimensionless */
+        const fsmc_real_t delta = ref->z_final - ref->z_start;
+        const fsmc_real_t ex = FSMC_EXP(-tp);
+        *z_d = ref->z_start + delta * (FSMC_R(1.0) - (FSMC_R(1.0) + tp) * ex);
+        *zd_dot = delta * tp * ex / ref->tau;
+        *zd_ddot = delta * (FSMC_R(1.0) - tp) * ex / (ref->tau * ref->tau);
+        return;
+    }
+    *z_d = ref->z_final;
+    *zd_dot = FSMC_R(0.0);
+    *zd_ddot = FSMC_R(0.0);
+}
+
+fsmc_real_t fsmc_ref_scale(const fsmc_ref_t *ref)
+{
+    if (ref->kind == FSMC_REF_SINE) {
+        return FSMC_FABS(ref->amplitude);
+    }
+    return FSMC_FABS(ref->z_final - ref->z_start);
+}
+
+/* ---------------------------------------------------------------- actuator */
+
+fsmc_status_t fsmc_actuator_init(fsmc_actuator_t *obj, const fsmc_actuator_cfg_t *cfg)
+{
+    if (obj == 0 || cfg == 0) {
+        return FSMC_ERR_NULL;
+    }
+    if (fsmc_isnan_(cfg->rate_max) || cfg->rate_max < FSMC_R(0.0) ||
+        fsmc_isnan_(cfg->thrust_max) || cfg->thrust_max < FSMC_R(0.0) || !isfinite(cfg->tau) ||
+        cfg->tau < FSMC_R(0.0)) {
+        return FSMC_ERR_CONFIG;
+    }
+    obj->cfg = *cfg;
+    fsmc_actuator_reset(obj);
+    return FSMC_OK;
+}
+
+void fsmc_actuator_reset(fsmc_actuator_t *obj)
+{
+    if (obj != 0) {
+        obj->u_prev = FSMC_R(0.0);
+    }
+}
+
+fsmc_real_t fsmc_actuator_step(fsmc_actuator_t *obj, fsmc_real_t u_c, fsmc_real_t dt)
+{
+    const fsmc_real_t du = obj->cfg.rate_max * dt; /* N, largest change per period */
+    const fsmc_real_t lo = obj->u_prev - du;
+    const fsmc_real_t hi = obj->u_prev + du;
+    const fsmc_real_t tmax = obj->cfg.thrust_max;
+    fsmc_real_t u = (u_c < lo) ? lo : u_c; /* 1. rate limit, clamp = min(max(x, lo), hi) */
+    u = (u > hi) ? hi : u;
+    u = (u < -tmax) ? -tmax : u; /* 2. saturation */
+    u = (u > tmax) ? tmax : u;
+    obj->u_prev = u;
+    return u;
+}
+
+/* ---------------------------------------------------------------- disturbance */
+
+fsmc_real_t fsmc_dist_eval(const fsmc_dist_t *dist, fsmc_real_t t, fsmc_real_t noise)
+{
+    fsmc_real_t d = dist->bias; /* N */
+    if (dist->amplitude != FSMC_R(0.0)) {
+        d = d + dist->amplitude * FSMC_SIN(FSMC_TWO_PI * t / dist->period + dist->phase);
+    }
+    return d + noise;
+}
+
+/* ---------------------------------------------------------------- plant and RK4 */
+
+void fsmc_plant_deriv(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                      fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u_s, fsmc_real_t noise,
+                      fsmc_real_t dx[3])
+{
+    fsmc_real_t m = plant->mass;    /* kg */
+    fsmc_real_t c = plant->damping; /* kg/m */
+    const fsmc_real_t w = x[1];     /* m/s */
+    const fsmc_real_t d = fsmc_dist_eval(dist, t, noise);
+    const fsmc_real_t force = (tau > FSMC_R(0.0)) ? x[2] : u_s; /* N */
+    if (plant->mass_amp != FSMC_R(0.0)) {
+        m = m * (FSMC_R(1.0) +
+                 plant->mass_amp * FSMC_SIN(FSMC_TWO_PI * t / plant->mass_period));
+    }
+    if (plant->damping_amp != FSMC_R(0.0)) {
+        c = c * (FSMC_R(1.0) +
+                 plant->damping_amp * FSMC_SIN(FSMC_TWO_PI * t / plant->damping_period));
+    }
+    dx[0] = w;
+    dx[1] = (force - c * w * FSMC_FABS(w) - d) / m; /* m/s^2, Eq. (11) */
+    /* N/s, actuator lag; multiplied by 1/tau like the Python reference (not divided by tau) */
+    dx[2] = (tau > FSMC_R(0.0)) ? (u_s - x[2]) * (FSMC_R(1.0) / tau) : FSMC_R(0.0);
+}
+
+void fsmc_plant_rk4(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                    fsmc_real_t t, fsmc_real_t h, fsmc_real_t u_s, fsmc_real_t noise,
+                    fsmc_real_t x[3])
+{
+    const fsmc_real_t h2 = h / FSMC_R(2.0);
+    const fsmc_real_t h6 = h / FSMC_R(6.0);
+    const fsmc_real_t t2 = t + h2;
+    const fsmc_real_t t4 = t + h;
+    const int n = (tau > FSMC_R(0.0)) ? 3 : 2; /* the lag state only exists when tau > 0 */
+    fsmc_real_t k1[3], k2[3], k3[3], k4[3], xs[3];
+    int i;
+
+    xs[2] = x[2];
+    fsmc_plant_deriv(plant, dist, tau, t, x, u_s, noise, k1);
+    for (i = 0; i < n; ++i) {
+        xs[i] = x[i] + h2 * k1[i];
+    }
+    fsmc_plant_deriv(plant, dist, tau, t2, xs, u_s, noise, k2);
+    for (i = 0; i < n; ++i) {
+        xs[i] = x[i] + h2 * k2[i];
+    }
+    fsmc_plant_deriv(plant, dist, tau, t2, xs, u_s, noise, k3);
+    for (i = 0; i < n; ++i) {
+        xs[i] = x[i] + h * k3[i];
+    }
+    fsmc_plant_deriv(plant, dist, tau, t4, xs, u_s, noise, k4);
+    for (i = 0; i < n; ++i) {
+        x[i] = x[i] + h6 * (k1[i] + FSMC_R(2.0) * k2[i] + FSMC_R(2.0) * k3[i] + k4[i]);
+    }
+}
