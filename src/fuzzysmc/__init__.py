@@ -13,9 +13,34 @@ True
 
 from fuzzysmc.api import metrics_of, resolve_backend, simulate, simulate_many
 from fuzzysmc.build import build_controller, build_fis
-from fuzzysmc.control import PID, SMC, Controller, FuzzyTunedSMC, NominalModel, SlidingSurface
+from fuzzysmc.control import (
+    PID,
+    SMC,
+    CascadedDepthHold,
+    Controller,
+    FuzzyTunedSMC,
+    IntegralSMC,
+    NominalModel,
+    SlidingSurface,
+    SuperTwistingSMC,
+)
+from fuzzysmc.estimators import (
+    DifferenceEstimator,
+    Estimator,
+    KalmanCA,
+    LevantDifferentiator,
+    ModelKalman,
+)
 from fuzzysmc.metrics import METRIC_NAMES, Metrics, compute_metrics
-from fuzzysmc.plants import Actuator, DepthPlant, Disturbance
+from fuzzysmc.plants import (
+    Actuator,
+    Current,
+    DepthPlant,
+    DepthSensor,
+    Disturbance,
+    PayloadDrop,
+    Waves,
+)
 from fuzzysmc.reference import Reference, RefSample
 from fuzzysmc.result import Result
 from fuzzysmc.scenario import (
@@ -37,14 +62,24 @@ __all__ = [
     "PID",
     "SMC",
     "Actuator",
+    "CascadedDepthHold",
     "Controller",
     "ControllerSpec",
+    "Current",
     "DepthPlant",
+    "DepthSensor",
+    "DifferenceEstimator",
     "Disturbance",
+    "Estimator",
     "FuzzyTunedSMC",
     "GainCheck",
+    "IntegralSMC",
+    "KalmanCA",
+    "LevantDifferentiator",
     "Metrics",
+    "ModelKalman",
     "NominalModel",
+    "PayloadDrop",
     "RefSample",
     "Reference",
     "Result",
@@ -52,7 +87,9 @@ __all__ = [
     "ScenarioError",
     "SimulationSpec",
     "SlidingSurface",
+    "SuperTwistingSMC",
     "TunerSpec",
+    "Waves",
     "__version__",
     "build_controller",
     "build_fis",

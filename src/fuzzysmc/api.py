@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Literal
 
-from fuzzysmc.build import build_controller
+from fuzzysmc.build import build_controller, build_estimator, resolved_noise_std
 from fuzzysmc.control.base import Controller
 from fuzzysmc.metrics import Metrics, compute_metrics
 from fuzzysmc.result import Result
@@ -18,7 +19,12 @@ BackendChoice = Literal["auto", "python", "c"]
 
 
 def resolve_backend(scenario: Scenario, backend: BackendChoice | None = None) -> str:
-    """The backend a scenario will run on (``"auto"`` picks ``"c"`` when it is available)."""
+    """The backend a scenario will run on.
+
+    ``"auto"`` picks ``"c"`` when the compiled runtime is installed and implements every feature of the
+    scenario, else ``"python"``; ``"c"`` raises :class:`~fuzzysmc.cbackend.CBackendUnavailable` with the
+    reason when it cannot.
+    """
     choice = backend or scenario.simulation.backend
     if choice == "python":
         return "python"
@@ -26,8 +32,17 @@ def resolve_backend(scenario: Scenario, backend: BackendChoice | None = None) ->
 
     if choice == "c":
         cbackend.require()
+        reasons = cbackend.unsupported(scenario.controller, [_run_spec(scenario)])
+        if scenario.estimator.kind != "none":
+            reasons.append(f"estimator.kind = {scenario.estimator.kind!r}")
+        if reasons:
+            raise cbackend.CBackendUnavailable(
+                "the C runtime does not implement " + ", ".join(reasons) + "; use backend='python'"
+            )
         return "c"
-    return "c" if cbackend.available() else "python"
+    if not cbackend.available():
+        return "python"
+    return "c" if _c_supports(scenario) else "python"
 
 
 def _run_spec(sc: Scenario) -> RunSpec:
@@ -37,6 +52,7 @@ def _run_spec(sc: Scenario) -> RunSpec:
         disturbance=sc.disturbance,
         reference=sc.reference,
         seed=sc.seed,
+        sensor=sc.sensor,
         meta={
             "scenario": sc.name,
             "controller": sc.controller.label,
@@ -45,8 +61,18 @@ def _run_spec(sc: Scenario) -> RunSpec:
     )
 
 
+def _c_supports(sc: Scenario) -> bool:
+    """Whether the C runtime implements every feature of ``sc`` (estimators are python-only)."""
+    from fuzzysmc import cbackend
+
+    return sc.estimator.kind == "none" and not cbackend.unsupported(sc.controller, [_run_spec(sc)])
+
+
 def _group_key(sc: Scenario) -> tuple[object, ...]:
-    return (repr(sc.controller), sc.simulation.timing)
+    est = sc.estimator
+    if est.kind in ("kalman", "model"):  # the filter's R may follow the run's own sensor
+        est = replace(est, noise_std=resolved_noise_std(est, sc.sensor))
+    return (repr(sc.controller), repr(est), sc.simulation.timing, _c_supports(sc))
 
 
 def simulate_many(
@@ -81,7 +107,10 @@ def simulate_many(
             results = cbackend.simulate_runs(first.controller, specs, timing)
         else:
             ctrl = controller or build_controller(first.controller, timing.dt)
-            results = simulate_runs(ctrl, specs, timing, phi=first.controller.phi)
+            est = build_estimator(
+                first.estimator, first.sensor, first.controller.nominal, timing.dt
+            )
+            results = simulate_runs(ctrl, specs, timing, phi=first.controller.phi, estimator=est)
         for i, res in zip(idx, results, strict=True):
             res.meta["backend"] = chosen
             out[i] = res

@@ -24,25 +24,37 @@ import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, Literal, TypeVar
+from typing import TYPE_CHECKING, Any, Literal, TypeVar
 
 from fuzzysmc.control.base import ErrorConvention
+from fuzzysmc.control.baselines import IntegralInit
 from fuzzysmc.control.fuzzy_smc import Gating
 from fuzzysmc.control.smc import NominalModel
 from fuzzysmc.control.surface import Switching
+from fuzzysmc.estimators import EstimatorKind
 from fuzzysmc.plants.actuator import Actuator
-from fuzzysmc.plants.depth import DepthPlant
+from fuzzysmc.plants.current import Current
+from fuzzysmc.plants.depth import DepthPlant, PayloadDrop
 from fuzzysmc.plants.disturbance import Disturbance
+from fuzzysmc.plants.sensors import DepthSensor, decimation
+from fuzzysmc.plants.waves import Waves
 from fuzzysmc.reference import Reference
 from fuzzysmc.simulate import Timing
 
+if TYPE_CHECKING:
+    from fuzzysmc.montecarlo.spec import MonteCarloSpec
+
 __all__ = [
+    "CascadedSpec",
     "ControllerSpec",
+    "EstimatorSpec",
     "InputSpec",
+    "IntegralSMCSpec",
     "PIDSpec",
     "Scenario",
     "ScenarioError",
     "SimulationSpec",
+    "SuperTwistingSpec",
     "TunerSpec",
     "list_scenarios",
     "load_scenario",
@@ -52,7 +64,15 @@ __all__ = [
 ]
 
 Backend = Literal["auto", "python", "c"]
-ControllerKind = Literal["smc", "fsmc", "pid"]
+ControllerKind = Literal["smc", "fsmc", "pid", "super_twisting", "integral_smc", "cascaded"]
+CONTROLLER_KINDS: tuple[ControllerKind, ...] = (
+    "smc",
+    "fsmc",
+    "pid",
+    "super_twisting",
+    "integral_smc",
+    "cascaded",
+)
 T = TypeVar("T")
 
 
@@ -116,9 +136,75 @@ class PIDSpec:
     u_limit: float = math.inf
 
 
+# Baselines of issue 6 (control/baselines.py); defaults and their derivation: docs/assumptions.md.
+@dataclass(frozen=True, slots=True)
+class SuperTwistingSpec:
+    """Super-twisting gains: ``k1`` (N (m/s)^-1/2) and ``k2`` (N/s); uses ``lam`` and ``nominal``."""
+
+    k1: float = 47.4  # N (m/s)^-1/2, 1.5 sqrt(C) m_hat with C = 0.4 m/s³
+    k2: float = 22.0  # N/s, 1.1 C m_hat
+
+
+@dataclass(frozen=True, slots=True)
+class IntegralSMCSpec:
+    """Integral SMC: how the integral starts; uses ``lam``, ``k``, ``phi``, ``switching``."""
+
+    initial: IntegralInit = "zero_surface"
+
+
+@dataclass(frozen=True, slots=True)
+class CascadedSpec:
+    """Cascaded depth hold: P on depth (1/s) → PI on heave rate (N s/m, N/m) with feed-forward."""
+
+    kp_depth: float = 0.5  # 1/s
+    kp_rate: float = 200.0  # N s/m
+    ki_rate: float = 200.0  # N/m
+    rate_max: float = 0.5  # m/s
+    u_limit: float = math.inf  # N
+    feedforward: bool = True
+
+
+#: The parameters each estimator kind accepts in ``[estimator]``.
+ESTIMATOR_KEYS: dict[str, tuple[str, ...]] = {
+    "none": (),
+    "difference": (),
+    "levant": ("lipschitz", "lambda0", "lambda1"),
+    "kalman": ("jerk_psd", "noise_std", "init_std_w", "init_std_a"),
+    "model": ("accel_psd", "bias_psd", "noise_std", "init_std_w", "init_std_b"),
+}
+
+
+@dataclass(frozen=True, slots=True)
+class EstimatorSpec:
+    """The ``[estimator]`` table: which filter turns sensor readings into ``(z_hat, w_hat)``.
+
+    ``kind = "none"`` (default): the controller acts on the true state (the paper's study; no
+    ``[sensor]`` allowed). Otherwise see :mod:`fuzzysmc.estimators`; ``noise_std = nan`` tunes the
+    Kalman filters to the run's own sensor, ``sqrt(σ² + q²/12)``, floored at 1 mm.
+    """
+
+    kind: EstimatorKind = "none"
+    lipschitz: float = 1.0  # m/s², Levant L
+    lambda0: float = 1.1
+    lambda1: float = 1.5
+    jerk_psd: float = 0.2  # m²/s⁵, CA Kalman
+    accel_psd: float = 1.0e-3  # m²/s³, model filter
+    bias_psd: float = 1.0e-3  # m²/s⁵, model filter
+    noise_std: float = math.nan  # m
+    init_std_w: float = 0.5  # m/s
+    init_std_a: float = 0.5  # m/s²
+    init_std_b: float = 0.5  # m/s²
+
+
 @dataclass(frozen=True, slots=True)
 class ControllerSpec:
-    """Controller description; ``kind`` is ``"smc"``, ``"fsmc"`` (at least one tuner) or ``"pid"``."""
+    """Controller description.
+
+    ``kind`` is ``"smc"``, ``"fsmc"`` (at least one tuner), ``"pid"`` or one of the baselines of
+    :mod:`fuzzysmc.control.baselines`: ``"super_twisting"``, ``"integral_smc"``, ``"cascaded"``
+    (each with its optional parameter table; they use ``lam``, ``nominal`` and ``error`` too, and
+    ``integral_smc`` also ``k``, ``phi`` and ``switching``).
+    """
 
     kind: ControllerKind = "smc"
     lam: float = 0.2  # 1/s, paper Section 5
@@ -133,12 +219,21 @@ class ControllerSpec:
     intercept: TunerSpec | None = None
     gain: TunerSpec | None = None
     pid: PIDSpec | None = None
+    super_twisting: SuperTwistingSpec | None = None
+    integral_smc: IntegralSMCSpec | None = None
+    cascaded: CascadedSpec | None = None
 
     @property
     def label(self) -> str:
-        """Short human name: ``SMC``, ``FSMC(slope+gain)``, ``PID``."""
+        """Short human name: ``SMC``, ``FSMC(slope+gain)``, ``PID``, ``STA-SMC``, ``ISMC``..."""
         if self.kind == "pid":
             return "PID"
+        if self.kind == "super_twisting":
+            return "STA-SMC"
+        if self.kind == "integral_smc":
+            return "ISMC"
+        if self.kind == "cascaded":
+            return "Cascaded-PI"
         tuners = [n for n in ("slope", "intercept", "gain") if getattr(self, n) is not None]
         return "SMC" if not tuners else f"FSMC({'+'.join(tuners)})"
 
@@ -170,7 +265,10 @@ class Scenario:
     disturbance: Disturbance = field(default_factory=Disturbance)
     reference: Reference = field(default_factory=Reference)
     controller: ControllerSpec = field(default_factory=ControllerSpec)
+    sensor: DepthSensor | None = None  # [sensor], issue 6
+    estimator: EstimatorSpec = field(default_factory=EstimatorSpec)  # [estimator], issue 6
     simulation: SimulationSpec = field(default_factory=SimulationSpec)
+    montecarlo: MonteCarloSpec | None = None  # the [montecarlo] study, docs/montecarlo.md
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data in the TOML schema (``load`` of its TOML gives this scenario back)."""
@@ -225,17 +323,32 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
             ctrl[which] = _tuner_to_dict(t)
     if c.pid is not None:
         ctrl["pid"] = asdict(c.pid)
-    return {
+    for which in ("super_twisting", "integral_smc", "cascaded"):
+        if getattr(c, which) is not None:
+            ctrl[which] = asdict(getattr(c, which))
+    out: dict[str, Any] = {
         "name": sc.name,
         "description": sc.description,
         "seed": sc.seed,
-        "plant": asdict(sc.plant),
-        "actuator": asdict(sc.actuator),
-        "disturbance": asdict(sc.disturbance),
+        "plant": _without_off(asdict(sc.plant)),
+        "actuator": _without_off(asdict(sc.actuator)),
+        "disturbance": _without_off(asdict(sc.disturbance)),
         "reference": asdict(sc.reference),
         "controller": ctrl,
         "simulation": asdict(sc.simulation),
     }
+    if sc.sensor is not None:
+        out["sensor"] = asdict(sc.sensor)
+    if sc.estimator.kind != "none":
+        est, dflt = sc.estimator, EstimatorSpec()
+        out["estimator"] = {"kind": est.kind} | {  # non-default parameters only: kind can change
+            k: getattr(est, k)
+            for k in ESTIMATOR_KEYS[est.kind]
+            if repr(getattr(est, k)) != repr(getattr(dflt, k))
+        }
+    if sc.montecarlo is not None:
+        out["montecarlo"] = sc.montecarlo.to_toml()
+    return out
 
 
 # --------------------------------------------------------------------------------------------------
@@ -461,11 +574,14 @@ PLANT_FIELDS = {
     "z0": _any("m"),
     "w0": _any("m/s"),
     "depth_limit": _pos("m"),
+    "payload_drop": lambda r, n, d: _read_optional(r, n, PayloadDrop, PAYLOAD_DROP_FIELDS),
 }
 ACTUATOR_FIELDS = {
     "thrust_max": _pos("N", allow_inf=True),
     "rate_max": _pos("N/s", allow_inf=True),
     "tau": _nonneg("s"),
+    "deadband": _nonneg("N"),
+    "thrust_map": lambda r, n, d: _read_thrust_map(r, n, d),
 }
 DISTURBANCE_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
     "sigma": _nonneg("N"),
@@ -475,6 +591,8 @@ DISTURBANCE_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
     "period": _pos("s"),
     "phase": _any("rad"),
     "bound": lambda r, n, d: r.number(n, d, lo=0.0, allow_nan=True, unit="N"),
+    "waves": lambda r, n, d: _read_optional(r, n, Waves, WAVES_FIELDS),
+    "current": lambda r, n, d: _read_optional(r, n, Current, CURRENT_FIELDS),
 }
 REFERENCE_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
     "kind": lambda r, n, d: r.choice(n, d, ("step", "smooth_step", "sine")),
@@ -500,6 +618,228 @@ PID_FIELDS = {
     "kd": _nonneg("N s/m"),
     "u_limit": _pos("N", allow_inf=True),
 }
+
+
+# --------------------------------------------------------------------------------------------------
+# Realism extensions (issue 6): sensor, estimator, waves, current, payload drop, thruster curve,
+# baselines. The contract is in docs/architecture.md, the defaults in docs/assumptions.md.
+# --------------------------------------------------------------------------------------------------
+
+_OFF_WHEN = {
+    "payload_drop": None,
+    "waves": None,
+    "current": None,
+    "thrust_map": None,
+    "deadband": 0.0,
+}
+
+
+def _without_off(section: dict[str, Any]) -> dict[str, Any]:
+    """Drop the realism keys that are off, so that older scenarios keep their form and digest."""
+    return {k: v for k, v in section.items() if not (k in _OFF_WHEN and v == _OFF_WHEN[k])}
+
+
+def _flag(r: _Reader, name: str, default: bool) -> bool:
+    if not r.has(name):
+        return default
+    v = r.raw(name)
+    if not isinstance(v, bool):
+        r.fail(name, f"expected true or false, got {_show(v)}")
+        return default
+    return v
+
+
+def _read_optional(
+    parent: _Reader, name: str, cls: type[T], spec: Mapping[str, Callable[[_Reader, str, Any], Any]]
+) -> T | None:
+    """An optional sub-table (``enabled = false`` switches it off); ``None`` when off or malformed."""
+    r = parent.table(name)
+    if r is None:
+        return None
+    r.expect("enabled", *spec)
+    if not _flag(r, "enabled", True):
+        r.seen.update(r.data)
+        return None
+    default = cls()
+    kw = {n: fn(r, n, getattr(default, n)) for n, fn in spec.items() if r.has(n)}
+    r.finish()
+    return replace(default, **kw)  # type: ignore[type-var]
+
+
+def _read_thrust_map(
+    r: _Reader, name: str, default: tuple[tuple[float, float], ...] | None
+) -> tuple[tuple[float, float], ...] | None:
+    v = r.raw(name)
+    if not isinstance(v, list | tuple) or len(v) < 2:
+        r.fail(name, f"expected an array of at least 2 [command, thrust] pairs (N), got {_show(v)}")
+        return default
+    points: list[tuple[float, float]] = []
+    for i, p in enumerate(v):
+        ok = isinstance(p, list | tuple) and len(p) == 2
+        ok = ok and all(
+            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in p
+        )
+        if not ok:
+            r.fail(
+                f"{name}[{i}]", f"expected [command, thrust], two finite numbers in N, got {p!r}"
+            )
+            return default
+        points.append((float(p[0]), float(p[1])))
+    good = True
+    for i in range(1, len(points)):
+        if points[i][0] <= points[i - 1][0]:
+            r.fail(f"{name}[{i}]", "commands must be strictly increasing")
+            good = False
+        elif points[i][1] < points[i - 1][1]:
+            r.fail(f"{name}[{i}]", "thrust must not decrease as the command grows (a monotone map)")
+            good = False
+    return tuple(points) if good else default
+
+
+def _int_in(lo: int, hi: int) -> Callable[[_Reader, str, Any], int]:
+    def read(r: _Reader, n: str, d: Any) -> int:
+        v = r.integer(n, d, lo=lo)
+        if v > hi:
+            r.fail(n, f"must be <= {hi}, got {v}")
+            return int(d)
+        return v
+
+    return read
+
+
+PAYLOAD_DROP_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "time": _nonneg("s"),
+    "delta_mass": _any("kg"),
+    "delta_buoyancy": _any("N"),
+}
+WAVES_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "hs": _pos("m"),
+    "tp": _pos("s"),
+    "spectrum": lambda r, n, d: r.choice(n, d, ("jonswap", "pierson_moskowitz")),
+    "gamma": lambda r, n, d: r.number(n, d, lo=1.0, hi=7.0),
+    "n_components": _int_in(1, 4096),
+    "band_low": _pos("x omega_p"),
+    "band_high": _pos("x omega_p"),
+    "inertia_mass": _nonneg("kg"),
+    "gravity": _pos("m/s^2"),
+}
+CURRENT_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "mean": _any("m/s"),
+    "sigma": _nonneg("m/s"),
+    "time_constant": _pos("s"),
+    "hold": _pos("s"),
+}
+SENSOR_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "rate": lambda r, n, d: r.number(n, d, lo=0.0, lo_open=True, allow_nan=True, unit="Hz"),
+    "noise_std": _nonneg("m"),
+    "bias": _any("m"),
+    "quantisation": _nonneg("m"),
+}
+ESTIMATOR_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "lipschitz": _pos("m/s^2"),
+    "lambda0": _pos(),
+    "lambda1": _pos(),
+    "jerk_psd": _pos("m^2/s^5"),
+    "accel_psd": _nonneg("m^2/s^3"),
+    "bias_psd": _nonneg("m^2/s^5"),
+    "noise_std": lambda r, n, d: r.number(n, d, lo=0.0, lo_open=True, allow_nan=True, unit="m"),
+    "init_std_w": _pos("m/s"),
+    "init_std_a": _pos("m/s^2"),
+    "init_std_b": _pos("m/s^2"),
+}
+SUPER_TWISTING_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "k1": _pos("N (m/s)^-1/2"),
+    "k2": _pos("N/s"),
+}
+INTEGRAL_SMC_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "initial": lambda r, n, d: r.choice(n, d, ("zero_surface", "zero")),
+}
+CASCADED_FIELDS: dict[str, Callable[[_Reader, str, Any], Any]] = {
+    "kp_depth": _pos("1/s"),
+    "kp_rate": _pos("N s/m"),
+    "ki_rate": _nonneg("N/m"),
+    "rate_max": _pos("m/s"),
+    "u_limit": _pos("N", allow_inf=True),
+    "feedforward": lambda r, n, d: _flag(r, n, d),
+}
+
+
+def _read_estimator(r: _Reader | None) -> EstimatorSpec:
+    default = EstimatorSpec()
+    if r is None:
+        return default
+    r.expect("kind", *ESTIMATOR_FIELDS)
+    kind: EstimatorKind = r.choice(
+        "kind", default.kind, ("none", "difference", "levant", "kalman", "model")
+    )
+    allowed = ESTIMATOR_KEYS[kind]
+    kw: dict[str, Any] = {}
+    for name, fn in ESTIMATOR_FIELDS.items():
+        if not r.has(name):
+            continue
+        if name not in allowed:
+            r.raw(name)
+            known = ", ".join(allowed) if allowed else "none"
+            r.fail(name, f"not a parameter of kind = {kind!r} (its parameters: {known})")
+            continue
+        kw[name] = fn(r, name, getattr(default, name))
+    r.finish()
+    spec = replace(default, kind=kind, **kw)
+    if kind == "model" and spec.accel_psd == 0.0 and spec.bias_psd == 0.0:
+        r.fail("bias_psd", "accel_psd and bias_psd cannot both be 0 (the filter would ignore y)")
+    return spec
+
+
+def _check_realism(
+    problems: list[str],
+    *,
+    plant: DepthPlant,
+    actuator: Actuator,
+    disturbance: Disturbance,
+    sensor: DepthSensor | None,
+    estimator: EstimatorSpec,
+    simulation: SimulationSpec,
+) -> None:
+    """Cross-key checks of the realism extensions (after every key read cleanly)."""
+    timing = simulation.timing
+    if sensor is not None:
+        try:
+            decimation(sensor.rate, timing.dt)
+        except ValueError as exc:
+            problems.append(f"sensor.rate: {exc}")
+        if estimator.kind == "none":
+            problems.append(
+                "estimator.kind: a [sensor] needs an estimator of the heave velocity "
+                "(kind = 'difference', 'levant', 'kalman' or 'model'); the velocity is never measured"
+            )
+    cur = disturbance.current
+    if cur is not None:
+        ratio = cur.hold / timing.h
+        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+            problems.append(
+                f"disturbance.current.hold: {cur.hold!r} s must be a multiple of the integration "
+                f"step simulation.dt / simulation.substeps = {timing.h!r} s"
+            )
+    wv = disturbance.waves
+    if wv is not None and wv.band_high <= wv.band_low:
+        problems.append(
+            f"disturbance.waves.band_high: must exceed band_low = {wv.band_low:g}, "
+            f"got {wv.band_high:g}"
+        )
+    drop = plant.payload_drop
+    if drop is not None:
+        a = abs(plant.mass_amplitude)
+        m_after = plant.mass * (1.0 - a) + drop.delta_mass
+        if m_after <= 0.0:
+            problems.append(
+                f"plant.payload_drop.delta_mass: the mass after the drop would reach {m_after:g} kg; "
+                "it must stay > 0"
+            )
+    if actuator.deadband >= actuator.thrust_max:
+        problems.append(
+            f"actuator.deadband: {actuator.deadband:g} N must be below actuator.thrust_max = "
+            f"{actuator.thrust_max:g} N, or the thruster never pushes"
+        )
 
 
 def _read_terms(r: _Reader, name: str) -> tuple[tuple[str, Any], ...] | None:
@@ -646,8 +986,11 @@ def _read_controller(r: _Reader | None) -> ControllerSpec:
         "intercept",
         "gain",
         "pid",
+        "super_twisting",
+        "integral_smc",
+        "cascaded",
     )
-    kind = r.choice("kind", default.kind, ("smc", "fsmc", "pid"))
+    kind = r.choice("kind", default.kind, CONTROLLER_KINDS)
     lam = r.number("lam", default.lam, lo=0.0, lo_open=True, unit="1/s")
     k = r.number("k", default.k, lo=0.0, lo_open=True, unit="N")
     phi = r.number("phi", default.phi, lo=0.0, lo_open=True, unit="m/s")
@@ -663,10 +1006,24 @@ def _read_controller(r: _Reader | None) -> ControllerSpec:
         if pid_tab is not None or kind == "pid"
         else None
     )
+    baseline_specs: dict[str, Any] = {}
+    for which, cls, spec in (
+        ("super_twisting", SuperTwistingSpec, SUPER_TWISTING_FIELDS),
+        ("integral_smc", IntegralSMCSpec, INTEGRAL_SMC_FIELDS),
+        ("cascaded", CascadedSpec, CASCADED_FIELDS),
+    ):
+        tab = r.table(which)
+        if tab is not None and kind != which:
+            r.fail(which, f"only used with kind = {which!r} (kind is {kind!r})")
+        baseline_specs[which] = (
+            _read_section(tab, cls, spec) if tab is not None or kind == which else None
+        )
     r.finish()
     active = [w for w, t in tuners.items() if t is not None]
-    if kind == "smc" and active:
-        r.fail("kind", f"'smc' takes no tuners, but {', '.join(active)} given; use kind = 'fsmc'")
+    if kind in ("smc", "super_twisting", "integral_smc", "cascaded") and active:
+        r.fail(
+            "kind", f"{kind!r} takes no tuners, but {', '.join(active)} given; use kind = 'fsmc'"
+        )
     if kind == "fsmc" and not active:
         r.fail("kind", "'fsmc' needs at least one of [controller.slope], .intercept or .gain")
     if kind != "pid" and pid_tab is not None:
@@ -689,6 +1046,9 @@ def _read_controller(r: _Reader | None) -> ControllerSpec:
         intercept=tuners["intercept"],
         gain=tuners["gain"],
         pid=pid,
+        super_twisting=baseline_specs["super_twisting"],
+        integral_smc=baseline_specs["integral_smc"],
+        cascaded=baseline_specs["cascaded"],
     )
 
 
@@ -702,6 +1062,9 @@ TOP_KEYS = (
     "reference",
     "controller",
     "simulation",
+    "montecarlo",
+    "sensor",
+    "estimator",
 )
 
 
@@ -725,6 +1088,14 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
     reference = _read_section(r.table("reference"), Reference, REFERENCE_FIELDS)
     controller = _read_controller(r.table("controller"))
     simulation = _read_section(r.table("simulation"), SimulationSpec, SIMULATION_FIELDS)
+    sensor = _read_optional(r, "sensor", DepthSensor, SENSOR_FIELDS)
+    estimator = _read_estimator(r.table("estimator"))
+    mc_tab = r.table("montecarlo")
+    montecarlo = None
+    if mc_tab is not None:
+        from fuzzysmc.montecarlo.spec import read_montecarlo
+
+        montecarlo = read_montecarlo(mc_tab)
     r.finish()
     if not problems:
         timing = simulation.timing
@@ -740,6 +1111,15 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
             )
         if controller.kind == "pid" and controller.pid is None:
             problems.append("controller.pid: missing")
+        _check_realism(
+            problems,
+            plant=plant,
+            actuator=actuator,
+            disturbance=disturbance,
+            sensor=sensor,
+            estimator=estimator,
+            simulation=simulation,
+        )
     if problems:
         raise ScenarioError(problems, source)
     return Scenario(
@@ -751,7 +1131,10 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
         disturbance=disturbance,
         reference=reference,
         controller=controller,
+        sensor=sensor,
+        estimator=estimator,
         simulation=simulation,
+        montecarlo=montecarlo,
     )
 
 
@@ -877,4 +1260,9 @@ def scenario_fields() -> dict[str, tuple[str, ...]]:
         "reference": tuple(f.name for f in fields(Reference)),
         "controller": tuple(f.name for f in fields(ControllerSpec)),
         "simulation": tuple(f.name for f in fields(SimulationSpec)),
+        "sensor": tuple(f.name for f in fields(DepthSensor)),
+        "estimator": tuple(f.name for f in fields(EstimatorSpec)),
+        "plant.payload_drop": tuple(f.name for f in fields(PayloadDrop)),
+        "disturbance.waves": tuple(f.name for f in fields(Waves)),
+        "disturbance.current": tuple(f.name for f in fields(Current)),
     }

@@ -18,15 +18,23 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.control.base import Controller
+from fuzzysmc.estimators import Estimator
 from fuzzysmc.plants.actuator import Actuator
 from fuzzysmc.plants.depth import DepthPlant
 from fuzzysmc.plants.disturbance import Disturbance
+from fuzzysmc.plants.sensors import DepthSensor
+from fuzzysmc.realism import RealismBatch
 from fuzzysmc.reference import Reference, RefSample
 from fuzzysmc.result import TRACE_NAMES, Result
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["RunSpec", "Timing", "hold_steps", "simulate_runs"]
+__all__ = ["ESTIMATION_TRACE_NAMES", "RunSpec", "Timing", "hold_steps", "simulate_runs"]
+
+#: Traces added when an estimator runs: ``z_meas`` (the held sensor reading, m), ``z_hat`` (m) and
+#: ``w_hat`` (m/s), the estimates the controller acted on. A batch with a current also logs
+#: ``current`` (the vertical current at ``t_k``, m/s).
+ESTIMATION_TRACE_NAMES: tuple[str, ...] = ("z_meas", "z_hat", "w_hat")
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,6 +66,7 @@ class RunSpec:
     reference: Reference
     seed: int
     meta: dict[str, Any] | None = None
+    sensor: DepthSensor | None = None
 
 
 def hold_steps(disturbance: Disturbance, timing: Timing) -> int:
@@ -88,6 +97,7 @@ def simulate_runs(
     *,
     phi: float = math.nan,
     noise: Sequence[FloatArray] | None = None,
+    estimator: Estimator | None = None,
 ) -> list[Result]:
     """Simulate ``len(runs)`` closed loops that share ``controller`` (reset here) and ``timing``.
 
@@ -103,6 +113,11 @@ def simulate_runs(
         The controller's boundary layer (m/s), stored in each Result for the reaching metrics.
     noise
         Pre-drawn held noise samples per run (N); by default drawn from each run's seed.
+    estimator
+        State estimator (shared, reset here) fed by each run's sensor (an exact sensor at the
+        control rate when a run has none); the controller then acts on its ``(z_hat, w_hat)``.
+        ``None``: the controller acts on the true state (the paper's study), and no run may have a
+        sensor.
 
     Returns
     -------
@@ -124,6 +139,7 @@ def simulate_runs(
     for i, a in enumerate(noise):
         noise_mat[i, : len(a)] = a
     rows = np.arange(n_runs)
+    ext = RealismBatch(runs, timing, with_estimator=estimator is not None)
 
     m0 = _col([r.plant.mass for r in runs])
     c0 = _col([r.plant.damping for r in runs])
@@ -173,10 +189,18 @@ def simulate_runs(
         return out
 
     def deriv(
-        t: float, w: FloatArray, ua: FloatArray, us: FloatArray, nz: FloatArray
+        t: float,
+        w: FloatArray,
+        ua: FloatArray,
+        us: FloatArray,
+        nz: FloatArray,
+        m_off: FloatArray | None = None,
+        v_c: FloatArray | None = None,
     ) -> tuple[FloatArray, FloatArray]:
         u = np.where(has_lag, ua, us) if any_lag else us
-        dw = (u - damp(t) * w * np.abs(w) - dist(t, nz)) / mass(t)
+        wr = w if v_c is None else w - v_c
+        m = mass(t) if m_off is None else mass(t) + m_off
+        dw = (u - damp(t) * wr * np.abs(wr) - dist(t, nz)) / m
         dua = (us - ua) * inv_tau if any_lag else ua
         return dw, dua
 
@@ -192,17 +216,37 @@ def simulate_runs(
     h2, h6 = 0.5 * h, h / 6.0
     # Time-invariant plant, no lag, no sinusoid, one hold period: the same operations, fewer calls.
     hold0 = int(holds[0])
-    fast = not (any_lag or any_sine or vary_m or vary_c) and bool(np.all(holds == hold0))
+    fast = not (any_lag or any_sine or vary_m or vary_c or ext.any_plant) and bool(
+        np.all(holds == hold0)
+    )
+    if estimator is not None:
+        estimator.reset(n_runs)
+        for name in ESTIMATION_TRACE_NAMES:
+            traces[name] = np.full((n_runs, n_steps), np.nan)
+    if ext.any_current:
+        traces["current"] = np.full((n_runs, n_steps), np.nan)
+    y_meas = np.zeros(n_runs)
 
     with np.errstate(over="ignore", invalid="ignore"):
         for k in range(n_steps):
             t = float(t_grid[k])
             ref = RefSample(ref_z[:, k], ref_v[:, k], ref_a[:, k])
-            u_c, sig = controller.step(t, z, w, ref)
+            if estimator is not None:
+                y_meas, fresh = ext.measure(k, z, y_meas)
+                z_in, w_in, est_sig = estimator.update(y_meas, fresh, u_prev)
+                traces["z_meas"][:, k] = y_meas
+                traces["z_hat"][:, k] = z_in
+                traces["w_hat"][:, k] = w_in
+                sig = dict(est_sig)
+                u_c, ctrl_sig = controller.step(t, z_in, w_in, ref)
+                sig.update(ctrl_sig)
+            else:
+                u_c, sig = controller.step(t, z, w, ref)
             u_c = np.asarray(u_c, dtype=np.float64)
             u_r = np.minimum(np.maximum(u_c, u_prev - rate * timing.dt), u_prev + rate * timing.dt)
             u_s = np.minimum(np.maximum(u_r, -u_max), u_max)
             u_prev = u_s
+            u_t = ext.thrust(u_s)  # produced thrust (dead-band, map); u_s itself when neither
             j0 = k * sub
             traces["z"][:, k] = z
             traces["w"][:, k] = w
@@ -210,8 +254,11 @@ def simulate_runs(
             traces["zd_dot"][:, k] = ref.zd_dot
             traces["u_cmd"][:, k] = u_c
             traces["u_sat"][:, k] = u_s
-            traces["u_applied"][:, k] = np.where(has_lag, ua, u_s)
-            traces["d"][:, k] = dist(t, noise_mat[rows, j0 // holds])
+            traces["u_applied"][:, k] = np.where(has_lag, ua, u_t)
+            held0 = ext.held(j0, t, z, noise_mat[rows, j0 // holds])
+            traces["d"][:, k] = dist(t, held0[0])
+            if held0[2] is not None:
+                traces["current"][:, k] = held0[2]
             for name, val in sig.items():
                 if name not in sig_log:
                     sig_log[name] = np.full((n_runs, n_steps), np.nan)
@@ -220,26 +267,27 @@ def simulate_runs(
                 for i in range(sub):
                     col = (j0 + i) // hold0
                     d_sub = bias + noise_mat[:, col]
-                    k1w = (u_s - c0 * w * np.abs(w) - d_sub) / m0
+                    k1w = (u_t - c0 * w * np.abs(w) - d_sub) / m0
                     w2 = w + h2 * k1w
-                    k2w = (u_s - c0 * w2 * np.abs(w2) - d_sub) / m0
+                    k2w = (u_t - c0 * w2 * np.abs(w2) - d_sub) / m0
                     w3 = w + h2 * k2w
-                    k3w = (u_s - c0 * w3 * np.abs(w3) - d_sub) / m0
+                    k3w = (u_t - c0 * w3 * np.abs(w3) - d_sub) / m0
                     w4 = w + h * k3w
-                    k4w = (u_s - c0 * w4 * np.abs(w4) - d_sub) / m0
+                    k4w = (u_t - c0 * w4 * np.abs(w4) - d_sub) / m0
                     z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
                     w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
             else:
                 for i in range(sub):
                     ts = t + i * h
                     nz = noise_mat[rows, (j0 + i) // holds]
-                    k1w, k1u = deriv(ts, w, ua, u_s, nz)
+                    nz, mo, vc = held0 if i == 0 else ext.held(j0 + i, ts, z, nz)
+                    k1w, k1u = deriv(ts, w, ua, u_t, nz, mo, vc)
                     w2, u2 = w + h2 * k1w, ua + h2 * k1u
-                    k2w, k2u = deriv(ts + h2, w2, u2, u_s, nz)
+                    k2w, k2u = deriv(ts + h2, w2, u2, u_t, nz, mo, vc)
                     w3, u3 = w + h2 * k2w, ua + h2 * k2u
-                    k3w, k3u = deriv(ts + h2, w3, u3, u_s, nz)
+                    k3w, k3u = deriv(ts + h2, w3, u3, u_t, nz, mo, vc)
                     w4, u4 = w + h * k3w, ua + h * k3u
-                    k4w, k4u = deriv(ts + h, w4, u4, u_s, nz)
+                    k4w, k4u = deriv(ts + h, w4, u4, u_t, nz, mo, vc)
                     z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
                     w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
                     if any_lag:
@@ -263,7 +311,11 @@ def simulate_runs(
         results.append(
             Result(
                 time=t_grid[:nv].copy(),
-                traces={name: arr[i, :nv].copy() for name, arr in traces.items()},
+                traces={
+                    name: arr[i, :nv].copy()
+                    for name, arr in traces.items()
+                    if name != "current" or r.disturbance.current is not None
+                },
                 signals={name: arr[i, :nv].copy() for name, arr in sig_log.items()},
                 status="ok" if active[i] else "diverged",
                 dt=timing.dt,

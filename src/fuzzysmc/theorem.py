@@ -13,6 +13,11 @@ with ``Δc = max|c - c_hat|``, ``Δm = max|m - m_hat|`` over the parameter bound
 ``|zd_ddot - lam e_dot|``. We estimate ``w_max = |w0| + v_ref + lam_max · scale`` (the speed of sliding
 from the initial error) and ``a_max = a_ref + lam_max (w_max + v_ref)``; these are estimates, not proofs.
 
+Realism extensions (issue 6): a payload drop adds ``|delta_buoyancy|`` to ``δ`` and widens the mass
+bounds; a vertical current ``|v_c| <= v_max = |mean| + 3 sigma`` adds ``c_max (2 w_max v_max + v_max²)``
+(the drag on the relative velocity); the wave force is inside ``δ`` (``Disturbance.effective_bound``).
+Controllers without a switching gain (PID, super-twisting, cascaded) report ``k_available = inf``.
+
 An over-estimated damping (``c_hat > c``) turns the cancellation term into positive feedback ∝ w²: with a
 short K the speed can grow without bound in finite time (``c_hat w² / m`` blows up like ``1/(t* - t)``).
 """
@@ -81,11 +86,17 @@ def check_gain(sc: Scenario) -> GainCheck:
     dist = sc.disturbance.effective_bound()
     if nm.disturbance != 0.0:
         dist = dist + abs(nm.disturbance)
+    if sc.plant.payload_drop is not None:
+        dist = dist + abs(sc.plant.payload_drop.delta_buoyancy)
+    cur = sc.disturbance.current
+    if cur is not None:
+        v_max = abs(cur.mean) + 3.0 * cur.sigma
+        dist = dist + c_hi * (2.0 * w_max * v_max + v_max * v_max)
     damping_term = d_damp * w_max * w_max
     mass_term = d_mass * a_max
     margin = m_hi * c.eta
     k_req = damping_term + dist + mass_term + margin
-    if c.kind == "pid":
+    if c.kind in ("pid", "super_twisting", "cascaded"):
         k_avail = float("inf")
     elif c.gain is not None:
         k_avail = min(c.gain.singleton_values)
@@ -99,5 +110,5 @@ def check_gain(sc: Scenario) -> GainCheck:
         mass_term=mass_term,
         margin_term=margin,
         w_max=w_max,
-        damping_overestimated=nm.damping > c_lo and c.kind != "pid",
+        damping_overestimated=nm.damping > c_lo and c.kind not in ("pid", "cascaded"),
     )

@@ -63,24 +63,27 @@ def test_save_load_roundtrip(tmp_path) -> None:  # type: ignore[no-untyped-def]
     assert not list(tmp_path.glob(".*tmp"))
 
 
-@pytest.mark.parametrize("name", ["paper_case1_fsmc_all", "paper_case2_fsmc_all"])
 @pytest.mark.parametrize("error", ["z_minus_zd", "zd_minus_z"])
-@pytest.mark.parametrize("z_final", [10.0, -0.0])
-def test_fuzzy_smc_stable_in_both_conventions(name: str, error: str, z_final: float) -> None:
-    z0 = 0.0 if z_final else 10.0
-    sc = fuzzysmc.load_scenario(
-        name,
-        overrides={
-            "controller.error": error,
-            "plant.z0": z0,
-            "reference.z_start": z0,
-            "reference.z_final": z_final,
-            "simulation.t_final": 60.0,
-        },
-    )
-    res = fuzzysmc.simulate(sc, backend="python")
-    assert res.status == "ok"
-    assert abs(res.error[-1]) < 0.1
+def test_fuzzy_smc_stable_in_both_conventions(error: str) -> None:
+    """Cases 1 and 2, descending and ascending: one vectorised batch per convention."""
+    scs = []
+    for name in ("paper_case1_fsmc_all", "paper_case2_fsmc_all"):
+        for z0, z_final in ((0.0, 10.0), (10.0, 0.0)):
+            scs.append(
+                fuzzysmc.load_scenario(
+                    name,
+                    overrides={
+                        "controller.error": error,
+                        "plant.z0": z0,
+                        "reference.z_start": z0,
+                        "reference.z_final": z_final,
+                        "simulation.t_final": 60.0,
+                    },
+                )
+            )
+    for sc, res in zip(scs, fuzzysmc.simulate_many(scs, backend="python"), strict=True):
+        assert res.status == "ok", sc.name
+        assert abs(res.error[-1]) < 0.1, (sc.name, sc.reference)
 
 
 def test_pid_stabilises_nominal_plant() -> None:

@@ -1,7 +1,18 @@
-"""The AUV depth plant, its actuator and its disturbances."""
+"""The AUV depth plant, its actuator, its sensor and its disturbances."""
 
 from fuzzysmc.plants.actuator import Actuator
-from fuzzysmc.plants.depth import DepthPlant
+from fuzzysmc.plants.current import Current
+from fuzzysmc.plants.depth import DepthPlant, PayloadDrop
 from fuzzysmc.plants.disturbance import Disturbance
+from fuzzysmc.plants.sensors import DepthSensor
+from fuzzysmc.plants.waves import Waves
 
-__all__ = ["Actuator", "DepthPlant", "Disturbance"]
+__all__ = [
+    "Actuator",
+    "Current",
+    "DepthPlant",
+    "DepthSensor",
+    "Disturbance",
+    "PayloadDrop",
+    "Waves",
+]

@@ -1,16 +1,27 @@
-"""Thruster model: rate limit, saturation and first-order lag (``docs/architecture.md``)."""
+"""Thruster model: rate limit, saturation, dead-band, command-to-thrust map and first-order lag.
+
+The chain is the contract of ``docs/architecture.md`` ("Actuator" and "Realism extensions"): the
+controller's command is rate-limited and saturated (what the vehicle computer sends, ``u_s``); the
+thruster then produces ``T(u_s)`` through its dead-band and its command-to-thrust map, and the thrust
+follows ``T`` with the first-order lag.
+"""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-__all__ = ["Actuator"]
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["Actuator", "apply_deadband", "apply_thrust_map"]
 
 
 @dataclass(frozen=True, slots=True)
 class Actuator:
-    """Thrust limits of the vehicle.
+    """Thrust limits and thruster non-idealities of the vehicle.
 
     Parameters
     ----------
@@ -20,13 +31,70 @@ class Actuator:
         Slew-rate limit (N/s); ``inf`` for none.
     tau
         First-order lag time constant (s); ``0`` for none.
+    deadband
+        Dead-zone half-width ``δ`` (N): ``T = sign(u) max(|u| - δ, 0)``, i.e. commands below ``δ``
+        produce no thrust and larger ones lose ``δ`` (the classical dead-zone; Tao and Kokotović,
+        *Adaptive Control of Systems with Actuator and Sensor Nonlinearities*, 1996). ``0`` for none.
+    thrust_map
+        Optional piecewise-linear map from the commanded thrust (N) to the produced thrust (N) as
+        breakpoints ``((u_1, T_1), (u_2, T_2), ...)`` with strictly increasing ``u`` and
+        non-decreasing ``T``; linear in between, constant beyond the ends (``numpy.interp``). Models a
+        thruster whose real curve differs from the one the allocation assumes, e.g. weaker reverse
+        thrust. ``None`` for the identity.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> act = Actuator(deadband=2.0, thrust_map=((-50.0, -40.0), (0.0, 0.0), (50.0, 50.0)))
+    >>> act.thrust(np.array([-12.0, 1.0, 12.0])).tolist()
+    [-8.0, 0.0, 10.0]
     """
 
     thrust_max: float = math.inf
     rate_max: float = math.inf
     tau: float = 0.0
+    deadband: float = 0.0  # N
+    thrust_map: tuple[tuple[float, float], ...] | None = None
 
     @property
     def is_ideal(self) -> bool:
         """True when the actuator passes the command through unchanged."""
-        return math.isinf(self.thrust_max) and math.isinf(self.rate_max) and self.tau == 0.0
+        return (
+            math.isinf(self.thrust_max)
+            and math.isinf(self.rate_max)
+            and self.tau == 0.0
+            and not self.has_thruster_curve
+        )
+
+    @property
+    def has_thruster_curve(self) -> bool:
+        """True when a dead-band or a command-to-thrust map is configured."""
+        return self.deadband != 0.0 or self.thrust_map is not None
+
+    def thrust(self, u_s: FloatArray) -> FloatArray:
+        """Produced thrust (N, before the lag) for saturated commands ``u_s`` (N): dead-band, then map."""
+        out = apply_deadband(u_s, np.full(np.shape(u_s), self.deadband))
+        if self.thrust_map is not None:
+            out = apply_thrust_map(out, self.thrust_map)
+        return out
+
+
+def apply_deadband(u: FloatArray, deadband: FloatArray) -> FloatArray:
+    """``sign(u) max(|u| - δ, 0)`` (N), elementwise; ``u`` unchanged where ``δ == 0``."""
+    has = deadband > 0.0
+    if not has.any():
+        return u
+    out: FloatArray = np.where(has, np.sign(u) * np.maximum(np.abs(u) - deadband, 0.0), u)
+    return out
+
+
+def apply_thrust_map(u: FloatArray, table: tuple[tuple[float, float], ...]) -> FloatArray:
+    """Piecewise-linear command-to-thrust map, clamped at the ends (``numpy.interp`` semantics).
+
+    For ``u_i <= u < u_{i+1}``: ``T = s_i (u - u_i) + T_i`` with ``s_i = (T_{i+1} - T_i)/(u_{i+1} - u_i)``
+    (``T_i`` exactly at ``u = u_i``); ``T_1`` below ``u_1`` and ``T_n`` at and above ``u_n``.
+    """
+    xp = np.array([p[0] for p in table], dtype=np.float64)
+    fp = np.array([p[1] for p in table], dtype=np.float64)
+    out: FloatArray = np.interp(u, xp, fp)
+    return out

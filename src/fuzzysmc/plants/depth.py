@@ -8,6 +8,7 @@ Eq. (12); we follow the text and Eq. (12) (see ``docs/assumptions.md``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,7 +16,40 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["DepthPlant"]
+__all__ = ["DepthPlant", "PayloadDrop"]
+
+
+@dataclass(frozen=True, slots=True)
+class PayloadDrop:
+    """A payload released at ``time``: a step of the mass and of a net vertical force.
+
+    From the first integration sub-step ``j`` with ``j h >= time`` on (``j_drop = ceil(time/h - 1e-9)``),
+    the plant's mass is ``m(t) + delta_mass`` and ``delta_buoyancy`` is added to the disturbance force
+    ``d`` (held over the sub-step like the noise). Positive ``delta_buoyancy`` pushes the vehicle up, as
+    ``d`` does in Eq. (11).
+
+    Parameters
+    ----------
+    time
+        Release time (s).
+    delta_mass
+        Change of the mass incl. added mass (kg); negative for a drop.
+    delta_buoyancy
+        Change of the net upward force (N): the payload's weight in water, ``m_p g (1 - ρ/ρ_p)``.
+
+    Notes
+    -----
+    The defaults describe a 2 kg steel drop weight (``ρ_p`` = 7850 kg/m³) in sea water (1025 kg/m³):
+    ``2 · 9.81 · (1 - 1025/7850) = 17.1 N``, below the paper's hitting gain ``K = 20 N``.
+    """
+
+    time: float = 30.0  # s
+    delta_mass: float = -2.0  # kg
+    delta_buoyancy: float = 17.0  # N
+
+    def first_substep(self, h: float) -> int:
+        """``j_drop = ceil(time/h - 1e-9)``: the first integration sub-step after the release."""
+        return max(0, math.ceil(self.time / h - 1e-9))
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,6 +70,8 @@ class DepthPlant:
         Initial depth (m) and heave velocity (m/s).
     depth_limit
         A run whose ``|z|`` exceeds this (m) is stopped and flagged ``diverged``.
+    payload_drop
+        Optional :class:`PayloadDrop` (``None``: the mass and buoyancy never step).
     """
 
     mass: float = 50.0  # kg, paper Section 5
@@ -47,12 +83,17 @@ class DepthPlant:
     z0: float = 0.0  # m
     w0: float = 0.0  # m/s
     depth_limit: float = 1.0e4  # m
+    payload_drop: PayloadDrop | None = None
 
     @property
     def mass_bounds(self) -> tuple[float, float]:
-        """``(m_min, m_max)`` reached by the profile (kg), Assumption 1."""
+        """``(m_min, m_max)`` reached by the profile (kg), Assumption 1, before and after a drop."""
         a = abs(self.mass_amplitude)
-        return self.mass * (1.0 - a), self.mass * (1.0 + a)
+        lo, hi = self.mass * (1.0 - a), self.mass * (1.0 + a)
+        if self.payload_drop is not None:
+            dm = self.payload_drop.delta_mass
+            lo, hi = min(lo, lo + dm), max(hi, hi + dm)
+        return lo, hi
 
     @property
     def damping_bounds(self) -> tuple[float, float]:

@@ -3,6 +3,9 @@
 The paper's Fig. 10 shows "sampled Gaussian noise"; we hold each sample for ``hold`` seconds. The noise
 is drawn once per run from ``numpy.random.default_rng(seed)``, so that both backends use one stream and
 every run is reproducible from its seed (recorded in the run's outputs).
+
+Optional ocean parts: a wave-induced heave force (:mod:`fuzzysmc.plants.waves`, added to ``d``) and a
+vertical current (:mod:`fuzzysmc.plants.current`, which enters the damping term instead).
 """
 
 from __future__ import annotations
@@ -12,6 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+
+from fuzzysmc.plants.current import Current
+from fuzzysmc.plants.waves import Waves
 
 FloatArray = NDArray[np.float64]
 
@@ -35,7 +41,12 @@ class Disturbance:
         Sinusoidal force ``amplitude * sin(2π t / period + phase)`` (N, s, rad).
     bound
         Declared bound ``δ`` of ``|d - d_hat|`` (N, Assumption 3) for the Theorem 1 gain check;
-        ``nan`` means "derive it" as ``|bias| + |amplitude| + 3 sigma``.
+        ``nan`` means "derive it" as ``|bias| + |amplitude| + 3 sigma`` (``+ 3`` times the wave force's
+        standard deviation at the surface when ``waves`` is set).
+    waves
+        Optional wave-induced heave force (:class:`~fuzzysmc.plants.waves.Waves`).
+    current
+        Optional vertical current (:class:`~fuzzysmc.plants.current.Current`).
     """
 
     sigma: float = 5.0  # N
@@ -45,12 +56,17 @@ class Disturbance:
     period: float = 10.0  # s
     phase: float = 0.0  # rad
     bound: float = math.nan  # N
+    waves: Waves | None = None
+    current: Current | None = None
 
     def effective_bound(self) -> float:
         """The disturbance bound ``δ`` (N) used by the Theorem 1 check."""
         if math.isfinite(self.bound):
             return self.bound
-        return abs(self.bias) + abs(self.amplitude) + 3.0 * self.sigma
+        out = abs(self.bias) + abs(self.amplitude) + 3.0 * self.sigma
+        if self.waves is not None:
+            out += 3.0 * self.waves.components(0).surface_std
+        return out
 
     def draw_noise(self, seed: int, n_samples: int) -> FloatArray:
         """The held noise samples (N) of one run, from ``default_rng(seed)``."""

@@ -1,0 +1,263 @@
+"""The ``montecarlo`` and ``report`` subcommands (wired into ``fuzzysmc.cli`` by :func:`add_parsers`).
+
+Each handler takes the parsed arguments and returns the exit code: 0 ok, 2 bad input (scenario,
+arguments, output directory), 1 internal error, 130 interrupted (the finished chunks are kept and the
+message says how to resume). ``python -m fuzzysmc.montecarlo.commands montecarlo ...`` runs them
+without the main CLI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_parsers", "cmd_montecarlo", "cmd_report", "main", "resume_command"]
+
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def _controllers(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"expected NAME[,NAME...], got {text!r}")
+    return names
+
+
+def _nonneg_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {v}")
+    return v
+
+
+def _pos_int(text: str) -> int:
+    v = _nonneg_int(text)
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {v}")
+    return v
+
+
+def add_parsers(subparsers: Any) -> None:
+    """Add ``montecarlo`` and ``report`` to an ``argparse`` subparsers object.
+
+    Each parser sets ``handler`` (a function of the namespace returning the exit code).
+    """
+    p = subparsers.add_parser(
+        "montecarlo",
+        help="Monte Carlo robustness study (locally or on a Dask cluster)",
+        description=(
+            "Run N sampled runs of SCENARIO (its [montecarlo] section says what varies) for every "
+            "controller, on a local Dask cluster (default: one worker per CPU), on an existing one "
+            "(--scheduler), or in this process (--workers 0). Finished chunks are saved as they "
+            "come; Ctrl-C keeps them and --resume completes the study."
+        ),
+    )
+    p.add_argument("scenario", help="shipped scenario name or path to a .toml file")
+    p.add_argument("--runs", type=_pos_int, help="number of runs (default: montecarlo.runs)")
+    p.add_argument(
+        "--controllers",
+        type=_controllers,
+        metavar="A,B,...",
+        help="declared controllers to run, in this order (default: all)",
+    )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=_nonneg_int,
+        metavar="W",
+        help="worker processes of the local cluster (default: one per CPU; 0 = no Dask)",
+    )
+    where.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on an existing cluster (tcp://host:8786)"
+    )
+    p.add_argument("--out", type=Path, metavar="DIR", help="study directory (default: mc-NAME)")
+    p.add_argument("--resume", action="store_true", help="complete the study held in --out")
+    p.add_argument("--seed", type=_nonneg_int, metavar="S", help="root seed (montecarlo.seed)")
+    p.add_argument("--chunk-size", type=_nonneg_int, metavar="K", help="runs per chunk")
+    p.add_argument("--backend", choices=("auto", "python", "c"), help="simulation backend")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key (TOML value), e.g. simulation.t_final=20",
+    )
+    p.add_argument(
+        "--replay",
+        type=_nonneg_int,
+        metavar="RUN",
+        help="print the scenario TOML of run RUN (first --controllers) and exit",
+    )
+    p.add_argument("--no-report", action="store_true", help="skip summary and plots")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=cmd_montecarlo)
+
+    r = subparsers.add_parser(
+        "report",
+        help="rebuild a Monte Carlo study's summary and plots from its table",
+        description="Rebuild summary.json, summary.md, plots/ and worst/ from DIR/results.parquet.",
+    )
+    r.add_argument("dir", type=Path, metavar="DIR", help="study directory (or its results.parquet)")
+    r.add_argument("--resamples", type=_pos_int, help="bootstrap resamples")
+    r.add_argument("--bootstrap-seed", type=_nonneg_int, help="bootstrap seed")
+    r.add_argument("--no-plots", action="store_true", help="skip the figures")
+    r.set_defaults(handler=cmd_report)
+
+
+def _err(msg: str) -> None:
+    print(f"fuzzysmc: error: {msg}", file=sys.stderr)
+
+
+def resume_command(study: Any, out_dir: Path) -> str:
+    """The command that completes ``study`` in ``out_dir``."""
+    parts = [
+        "fuzzysmc",
+        "montecarlo",
+        study.source or study.base.name,
+        "--runs",
+        str(study.runs),
+        "--seed",
+        str(study.seed),
+        "--controllers",
+        ",".join(study.controller_names),
+        "--chunk-size",
+        str(study.chunk_size),
+        "--backend",
+        study.backend,
+    ]
+    for o in study.overrides:
+        parts += ["--set", o]
+    parts += ["--out", str(out_dir), "--resume"]
+    return shlex.join(parts)
+
+
+def cmd_montecarlo(args: argparse.Namespace) -> int:
+    """Handler of ``fuzzysmc montecarlo``."""
+    from fuzzysmc.montecarlo.engine import StudyInterrupted, run_study
+    from fuzzysmc.montecarlo.replay import replay_toml
+    from fuzzysmc.montecarlo.sampling import make_study
+    from fuzzysmc.montecarlo.store import StudyDirError
+    from fuzzysmc.scenario import ScenarioError, load_scenario, parse_override
+
+    try:
+        overrides = dict(parse_override(o) for o in args.overrides)
+        sc = load_scenario(args.scenario, overrides=overrides or None)
+        study = make_study(
+            sc,
+            runs=args.runs,
+            seed=args.seed,
+            controllers=args.controllers,
+            chunk_size=args.chunk_size,
+            backend=args.backend,
+            source=str(args.scenario),
+            overrides=list(args.overrides),
+        )
+    except ScenarioError as exc:
+        _err(str(exc))
+        return EXIT_INPUT
+    except Exception as exc:  # the C backend requested but missing, for one
+        _err(str(exc))
+        return EXIT_INPUT
+    if args.replay is not None:
+        name = args.controllers[0] if args.controllers else None
+        sys.stdout.write(replay_toml(study, args.replay, name))
+        return EXIT_OK
+    out_dir: Path = args.out or Path(f"mc-{study.base.name}")
+    print(
+        f"montecarlo: {study.runs} runs x {len(study.controllers)} controllers "
+        f"({', '.join(study.controller_names)}; baseline {study.baseline}), {study.n_chunks} "
+        f"chunks of {study.chunk_size}, backend {study.backend} -> {out_dir}",
+        file=sys.stderr,
+    )
+    try:
+        outcome = run_study(
+            study,
+            out_dir,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            resume=args.resume,
+            progress=not args.quiet,
+        )
+    except StudyDirError as exc:
+        _err(str(exc))
+        return EXIT_INPUT
+    except StudyInterrupted as exc:
+        print(
+            f"\ninterrupted: {exc.done} of {exc.total} chunks are saved in {exc.out_dir}; "
+            f"resume with:\n  {resume_command(study, out_dir)}",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
+    except KeyboardInterrupt:  # before the study started
+        print("\ninterrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    done = outcome.runs_computed * len(study.controllers)
+    rate = done / outcome.seconds if outcome.seconds > 0 and done else 0.0
+    print(
+        f"montecarlo: {outcome.computed} chunks computed, {outcome.reused} reused, "
+        f"{done} simulations in {outcome.seconds:.1f} s ({rate:.1f} runs x controllers/s, "
+        f"{outcome.engine}); table {outcome.table}",
+        file=sys.stderr,
+    )
+    if not args.no_report:
+        code = _report(out_dir, plots=True)
+        if code:
+            return code
+    return EXIT_OK
+
+
+def _report(
+    path: Path, *, plots: bool, resamples: int | None = None, seed: int | None = None
+) -> int:
+    from fuzzysmc.montecarlo.store import StudyDirError
+    from fuzzysmc.montecarlo.summary import write_report
+    from fuzzysmc.scenario import ScenarioError
+
+    try:
+        summary = write_report(path, plots=plots, resamples=resamples, seed=seed)
+    except (StudyDirError, ScenarioError) as exc:
+        _err(str(exc))
+        return EXIT_INPUT
+    where = path if path.is_dir() else path.parent
+    for c, d in summary["controllers"].items():
+        iae = d["metrics"]["iae"]["mean"]
+        print(
+            f"  {c:>16}: failure rate {d['failure_rate']:.3f}, mean IAE "
+            f"{'-' if iae is None else f'{iae:.4g}'} m s",
+            file=sys.stderr,
+        )
+    print(f"report: {where / 'summary.md'}", file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    """Handler of ``fuzzysmc report``."""
+    return _report(
+        args.dir, plots=not args.no_plots, resamples=args.resamples, seed=args.bootstrap_seed
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m fuzzysmc.montecarlo.commands {montecarlo,report} ...``."""
+    parser = argparse.ArgumentParser(prog="fuzzysmc")
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_parsers(sub)
+    args = parser.parse_args(argv)
+    try:
+        code: int = args.handler(args)
+    except KeyboardInterrupt:
+        print("\ninterrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,159 @@
+"""Figures of a Monte Carlo study (matplotlib, imported lazily, Agg backend).
+
+* ``distributions.png``: histograms of the key metrics, one colour per controller;
+* ``paired_differences.png``: mean paired difference against the baseline with its bootstrap
+  interval, per metric and controller (a forest plot; 0 is "no difference");
+* ``worst_cases.png``: IAE against each varied parameter, the worst runs circled and labelled.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fuzzysmc.montecarlo.summary import KEY_METRICS, _Columns
+
+__all__ = ["plot_report"]
+
+UNITS = {
+    "t_reach": "s",
+    "t_settle": "s",
+    "overshoot_pct": "%",
+    "iae": "m s",
+    "rms_after_reach": "m",
+    "effort": "N s",
+    "chattering": "N/s",
+    "u_peak": "N",
+}
+PARAM_LABELS = {
+    "plant.mass": "mass (kg)",
+    "plant.damping": "damping (kg/m)",
+    "plant.mass_amplitude": "mass amplitude (-)",
+    "plant.damping_amplitude": "damping amplitude (-)",
+    "disturbance.sigma": "noise sigma (N)",
+    "disturbance.bias": "bias (N)",
+    "plant.z0": "initial depth (m)",
+    "reference.z_final": "set point (m)",
+    "actuator.thrust_max": "thrust limit (N)",
+}
+
+
+def _spread(x: Any) -> float:
+    f = x[np.isfinite(x)]
+    return float(np.max(f) - np.min(f)) if f.size else 0.0
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Any, path: Path) -> None:
+    from fuzzysmc.montecarlo.store import write_atomic
+
+    write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+
+
+def plot_report(table: Any, summary: Mapping[str, Any], out_dir: Path) -> list[Path]:
+    """Write the three figures into ``out_dir``; returns their paths."""
+    plt = _pyplot()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    st = summary["study"]
+    controllers: list[str] = list(st["controllers"])
+    cols = _Columns(table, controllers)
+    paths = []
+
+    fig, axes = plt.subplots(2, 4, figsize=(15, 6.5))
+    legend_ax = None
+    for ax, m in zip(axes.flat, KEY_METRICS, strict=True):
+        finite = [cols.kept[c][m][np.isfinite(cols.kept[c][m])] for c in controllers]
+        allv = np.concatenate(finite) if finite else np.zeros(0)
+        if allv.size == 0:
+            ax.set_title(f"{m}: no finite values")
+            continue
+        lo, hi = float(np.min(allv)), float(np.max(allv))
+        bins = np.linspace(lo, hi if hi > lo else lo + 1.0, 31)
+        for c, v in zip(controllers, finite, strict=True):
+            ax.hist(v, bins=bins, histtype="step", linewidth=1.4, label=f"{c} (n={v.size})")
+        ax.set_xlabel(f"{m} ({UNITS[m]})")
+        ax.set_ylabel("runs")
+        legend_ax = legend_ax or ax
+    if legend_ax is not None:
+        legend_ax.legend(fontsize=8)
+    fig.suptitle(
+        f"{st['scenario']}: metric distributions over {st['runs']} runs (diverged excluded)"
+    )
+    fig.tight_layout()
+    paths.append(out_dir / "distributions.png")
+    _save(fig, paths[-1])
+    plt.close(fig)
+
+    others = [c for c in controllers if c != st["baseline"]]
+    fig, axes = plt.subplots(2, 4, figsize=(15, 6.5))
+    for ax, m in zip(axes.flat, KEY_METRICS, strict=True):
+        ax.axvline(0.0, color="0.5", linewidth=1)
+        for y, c in enumerate(others):
+            e = summary["paired"][c]["metrics"][m]
+            if e["mean"] is None:
+                continue
+            lo, hi = e["ci"]
+            xerr = None
+            if lo is not None and hi is not None:
+                xerr = [[e["mean"] - lo], [hi - e["mean"]]]
+            ax.errorbar([e["mean"]], [y], xerr=xerr, fmt="o", capsize=4)
+        ax.set_yticks(range(len(others)), others)
+        ax.set_ylim(-0.7, max(0.7, len(others) - 0.3))
+        ax.set_xlabel(f"Δ {m} ({UNITS[m]})")
+    conf = summary["bootstrap"]["confidence"]
+    fig.suptitle(
+        f"paired differences against {st['baseline']} (mean, {conf:.0%} bootstrap interval)"
+        if others
+        else "a single controller: no paired differences"
+    )
+    fig.tight_layout()
+    paths.append(out_dir / "paired_differences.png")
+    _save(fig, paths[-1])
+    plt.close(fig)
+
+    params = [p for p in PARAM_LABELS if _spread(cols.params[controllers[0]][p]) > 0.0][:6]
+    params = params or ["plant.mass"]
+    fig, axes = plt.subplots(1, len(params), figsize=(4.2 * len(params), 3.8), squeeze=False)
+    kept_iae = np.concatenate([cols.kept[c]["iae"] for c in controllers])
+    finite = kept_iae[np.isfinite(kept_iae)]
+    top = float(np.max(finite)) * 1.08 if finite.size else 1.0  # where diverged runs are drawn
+    for ax, p in zip(axes[0], params, strict=True):
+        for k, c in enumerate(controllers):
+            colour = f"C{k}"
+            px = cols.params[c][p]
+            diverged = cols.status[c] == "diverged"
+            py = np.where(diverged, top, cols.kept[c]["iae"])
+            ax.plot(px[~diverged], py[~diverged], ".", color=colour, ms=3, alpha=0.5, label=c)
+            if diverged.any():
+                ax.plot(px[diverged], py[diverged], "x", color=colour, ms=4, alpha=0.6)
+            for w in summary["worst"][c]:
+                i = int(np.searchsorted(cols.runs[c], w["run"]))
+                ax.plot(px[i], py[i], "o", mfc="none", mec=colour, ms=9)
+                ax.annotate(
+                    str(w["run"]),
+                    (px[i], py[i]),
+                    fontsize=7,
+                    xytext=(3, 3),
+                    textcoords="offset points",
+                )
+        ax.axhline(top, color="0.7", lw=0.8, ls=":")
+        ax.set_xlabel(PARAM_LABELS[p])
+        ax.set_ylabel("iae (m s); x on the dotted line: diverged")
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle("worst runs (circled, labelled with their run id) against the varied parameters")
+    fig.tight_layout()
+    paths.append(out_dir / "worst_cases.png")
+    _save(fig, paths[-1])
+    plt.close(fig)
+    return paths

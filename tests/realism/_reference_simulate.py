@@ -1,0 +1,216 @@
+"""The closed loop as committed before issue 6, kept verbatim as the reference for bit-identity.
+
+Only the function name and the imports differ from ``fuzzysmc/simulate.py`` at that commit. Scenarios
+that use none of the realism extensions must give exactly these numbers.
+"""
+# ruff: noqa
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from fuzzysmc.control.base import Controller
+from fuzzysmc.reference import RefSample
+from fuzzysmc.result import TRACE_NAMES, Result
+from fuzzysmc.simulate import FloatArray, RunSpec, Timing, _col, hold_steps, noise_length
+
+
+def reference_simulate_runs(
+    controller: Controller,
+    runs: Sequence[RunSpec],
+    timing: Timing,
+    *,
+    phi: float = math.nan,
+    noise: Sequence[FloatArray] | None = None,
+) -> list[Result]:
+    """Simulate ``len(runs)`` closed loops that share ``controller`` (reset here) and ``timing``.
+
+    Parameters
+    ----------
+    controller
+        Any object following :class:`~fuzzysmc.control.base.Controller`.
+    runs
+        Per-run plant, actuator, disturbance, reference and seed.
+    timing
+        The shared time grid.
+    phi
+        The controller's boundary layer (m/s), stored in each Result for the reaching metrics.
+    noise
+        Pre-drawn held noise samples per run (N); by default drawn from each run's seed.
+
+    Returns
+    -------
+    list of Result
+        One per run, in order.
+    """
+    n_runs = len(runs)
+    if n_runs == 0:
+        return []
+    n_steps, sub, h = timing.n_steps, timing.substeps, timing.h
+    holds = np.array([hold_steps(r.disturbance, timing) for r in runs], dtype=np.int64)
+    if noise is None:
+        noise = [
+            r.disturbance.draw_noise(r.seed, noise_length(int(hs), timing))
+            for r, hs in zip(runs, holds, strict=True)
+        ]
+    n_noise = max(len(a) for a in noise)
+    noise_mat = np.zeros((n_runs, n_noise))
+    for i, a in enumerate(noise):
+        noise_mat[i, : len(a)] = a
+    rows = np.arange(n_runs)
+
+    m0 = _col([r.plant.mass for r in runs])
+    c0 = _col([r.plant.damping for r in runs])
+    am = _col([r.plant.mass_amplitude for r in runs])
+    tm = _col([r.plant.mass_period for r in runs])
+    ac = _col([r.plant.damping_amplitude for r in runs])
+    tc = _col([r.plant.damping_period for r in runs])
+    limit = _col([r.plant.depth_limit for r in runs])
+    u_max = _col([r.actuator.thrust_max for r in runs])
+    rate = _col([r.actuator.rate_max for r in runs])
+    tau = _col([r.actuator.tau for r in runs])
+    has_lag = tau > 0.0
+    any_lag = bool(has_lag.any())
+    inv_tau = np.where(has_lag, 1.0 / np.where(has_lag, tau, 1.0), 0.0)
+    bias = _col([r.disturbance.bias for r in runs])
+    d_amp = _col([r.disturbance.amplitude for r in runs])
+    d_per = _col([r.disturbance.period for r in runs])
+    d_ph = _col([r.disturbance.phase for r in runs])
+    any_sine = bool(np.any(d_amp != 0.0))
+    vary_m = bool(np.any(am != 0.0))
+    vary_c = bool(np.any(ac != 0.0))
+
+    t_grid = np.arange(n_steps, dtype=np.float64) * timing.dt
+    ref_z = np.empty((n_runs, n_steps))
+    ref_v = np.empty((n_runs, n_steps))
+    ref_a = np.empty((n_runs, n_steps))
+    for i, r in enumerate(runs):
+        smp = r.reference.sample(t_grid)
+        ref_z[i], ref_v[i], ref_a[i] = smp.z_d, smp.zd_dot, smp.zd_ddot
+
+    def dist(t: float, noise_now: FloatArray) -> FloatArray:
+        base = bias
+        if any_sine:
+            base = bias + d_amp * np.sin(2.0 * np.pi * t / d_per + d_ph)
+        return base + noise_now
+
+    def mass(t: float) -> FloatArray:
+        if not vary_m:
+            return m0
+        out: FloatArray = m0 * (1.0 + am * np.sin(2.0 * np.pi * t / tm))
+        return out
+
+    def damp(t: float) -> FloatArray:
+        if not vary_c:
+            return c0
+        out: FloatArray = c0 * (1.0 + ac * np.sin(2.0 * np.pi * t / tc))
+        return out
+
+    def deriv(
+        t: float, w: FloatArray, ua: FloatArray, us: FloatArray, nz: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        u = np.where(has_lag, ua, us) if any_lag else us
+        dw = (u - damp(t) * w * np.abs(w) - dist(t, nz)) / mass(t)
+        dua = (us - ua) * inv_tau if any_lag else ua
+        return dw, dua
+
+    traces = {name: np.full((n_runs, n_steps), np.nan) for name in TRACE_NAMES}
+    sig_log: dict[str, FloatArray] = {}
+    z = _col([r.plant.z0 for r in runs])
+    w = _col([r.plant.w0 for r in runs])
+    ua = np.zeros(n_runs)
+    u_prev = np.zeros(n_runs)
+    active = np.ones(n_runs, dtype=bool)
+    n_valid = np.full(n_runs, n_steps, dtype=np.int64)
+    controller.reset(n_runs)
+    h2, h6 = 0.5 * h, h / 6.0
+    # Time-invariant plant, no lag, no sinusoid, one hold period: the same operations, fewer calls.
+    hold0 = int(holds[0])
+    fast = not (any_lag or any_sine or vary_m or vary_c) and bool(np.all(holds == hold0))
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(n_steps):
+            t = float(t_grid[k])
+            ref = RefSample(ref_z[:, k], ref_v[:, k], ref_a[:, k])
+            u_c, sig = controller.step(t, z, w, ref)
+            u_c = np.asarray(u_c, dtype=np.float64)
+            u_r = np.minimum(np.maximum(u_c, u_prev - rate * timing.dt), u_prev + rate * timing.dt)
+            u_s = np.minimum(np.maximum(u_r, -u_max), u_max)
+            u_prev = u_s
+            j0 = k * sub
+            traces["z"][:, k] = z
+            traces["w"][:, k] = w
+            traces["z_d"][:, k] = ref.z_d
+            traces["zd_dot"][:, k] = ref.zd_dot
+            traces["u_cmd"][:, k] = u_c
+            traces["u_sat"][:, k] = u_s
+            traces["u_applied"][:, k] = np.where(has_lag, ua, u_s)
+            traces["d"][:, k] = dist(t, noise_mat[rows, j0 // holds])
+            for name, val in sig.items():
+                if name not in sig_log:
+                    sig_log[name] = np.full((n_runs, n_steps), np.nan)
+                sig_log[name][:, k] = val
+            if fast:
+                for i in range(sub):
+                    col = (j0 + i) // hold0
+                    d_sub = bias + noise_mat[:, col]
+                    k1w = (u_s - c0 * w * np.abs(w) - d_sub) / m0
+                    w2 = w + h2 * k1w
+                    k2w = (u_s - c0 * w2 * np.abs(w2) - d_sub) / m0
+                    w3 = w + h2 * k2w
+                    k3w = (u_s - c0 * w3 * np.abs(w3) - d_sub) / m0
+                    w4 = w + h * k3w
+                    k4w = (u_s - c0 * w4 * np.abs(w4) - d_sub) / m0
+                    z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
+                    w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+            else:
+                for i in range(sub):
+                    ts = t + i * h
+                    nz = noise_mat[rows, (j0 + i) // holds]
+                    k1w, k1u = deriv(ts, w, ua, u_s, nz)
+                    w2, u2 = w + h2 * k1w, ua + h2 * k1u
+                    k2w, k2u = deriv(ts + h2, w2, u2, u_s, nz)
+                    w3, u3 = w + h2 * k2w, ua + h2 * k2u
+                    k3w, k3u = deriv(ts + h2, w3, u3, u_s, nz)
+                    w4, u4 = w + h * k3w, ua + h * k3u
+                    k4w, k4u = deriv(ts + h, w4, u4, u_s, nz)
+                    z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
+                    w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+                    if any_lag:
+                        ua = ua + h6 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
+            bad = active & ~(np.isfinite(z) & np.isfinite(w) & (np.abs(z) <= limit))
+            if bad.any():
+                n_valid[bad] = k + 1
+                active &= ~bad
+                z = np.where(bad, 0.0, z)
+                w = np.where(bad, 0.0, w)
+                ua = np.where(bad, 0.0, ua)
+                u_prev = np.where(bad, 0.0, u_prev)
+
+    results: list[Result] = []
+    for i, r in enumerate(runs):
+        nv = int(n_valid[i])
+        ref_i = r.reference
+        meta: dict[str, Any] = {"seed": int(r.seed), "n_runs_in_batch": n_runs}
+        if r.meta:
+            meta.update(r.meta)
+        results.append(
+            Result(
+                time=t_grid[:nv].copy(),
+                traces={name: arr[i, :nv].copy() for name, arr in traces.items()},
+                signals={name: arr[i, :nv].copy() for name, arr in sig_log.items()},
+                status="ok" if active[i] else "diverged",
+                dt=timing.dt,
+                phi=phi,
+                ref_scale=ref_i.scale,
+                ref_is_step=ref_i.is_step,
+                z_final=ref_i.z_final if ref_i.is_step else math.nan,
+                z_start=ref_i.z_start if ref_i.is_step else math.nan,
+                meta=meta,
+            )
+        )
+    return results
