@@ -5,30 +5,9 @@
  */
 #include "fsmc/fis.h"
 
-static int fsmc_isnan_(fsmc_real_t x) { return x != x; }
+#include "fis_kernels.h" /* fsmc_mf_eval_, fsmc_fuzzify_, fsmc_strength_, fsmc_infer_ */
 
-fsmc_real_t fsmc_mf_eval(const fsmc_mf_t *mf, fsmc_real_t x)
-{
-    if (x < mf->b) {
-        if (mf->open_left) {
-            return FSMC_R(1.0);
-        }
-        if (x <= mf->a) {
-            return FSMC_R(0.0);
-        }
-        return (x - mf->a) / (mf->b - mf->a);
-    }
-    if (x <= mf->c) {
-        return FSMC_R(1.0);
-    }
-    if (mf->open_right) {
-        return FSMC_R(1.0);
-    }
-    if (x >= mf->d) {
-        return FSMC_R(0.0);
-    }
-    return (mf->d - x) / (mf->d - mf->c);
-}
+fsmc_real_t fsmc_mf_eval(const fsmc_mf_t *mf, fsmc_real_t x) { return fsmc_mf_eval_(mf, x); }
 
 static fsmc_status_t fsmc_mf_check_(const fsmc_mf_t *mf)
 {
@@ -105,81 +84,7 @@ fsmc_status_t fsmc_fis_check(const fsmc_fis_t *fis)
 
 int fsmc_fis_fuzzify(const fsmc_fis_t *fis, const fsmc_real_t *x, fsmc_fis_mu_t *mu)
 {
-    int32_t i, t;
-    for (i = 0; i < fis->n_inputs; ++i) {
-        const fsmc_mf_t *mf = fis->mf[i];
-        fsmc_real_t *row = mu->v[i];
-        fsmc_real_t xi = x[i];
-        const int32_t n_terms = fis->n_terms[i];
-        if (fsmc_isnan_(xi)) {
-            return 0;
-        }
-        xi = (xi < fis->lo[i]) ? fis->lo[i] : xi; /* 1. clamp = min(max(x, lo), hi) */
-        xi = (xi > fis->hi[i]) ? fis->hi[i] : xi;
-        row[0] = FSMC_R(1.0); /* "don't care" slot */
-        for (t = 0; t < n_terms; ++t) {
-            row[t + 1] = fsmc_mf_eval(&mf[t], xi); /* 2. */
-        }
-    }
-    return 1;
-}
-
-/*
- * Rule strength (step 3). Antecedent index -1 reads the slot mu[i][0] = 1, and starting the
- * conjunction from 1 equals starting it from the first present antecedent: 1 * m == m and
- * min(1, m) == m exactly for m in [0, 1]. n_inputs and product are compile-time constants at
- * the call sites (specialised, branch-free loops).
- */
-static inline fsmc_real_t fsmc_strength_(const int8_t *ante, int32_t n_inputs, int32_t product,
-                                         const fsmc_fis_mu_t *mu)
-{
-    /* &mu->v[i][1] indexed by the term index: -1 lands on the "don't care" slot v[i][0] */
-    fsmc_real_t w = (&mu->v[0][1])[ante[0]];
-    int32_t i;
-    for (i = 1; i < n_inputs; ++i) {
-        const fsmc_real_t m = (&mu->v[i][1])[ante[i]];
-        if (product) {
-            w = w * m;
-        } else {
-            w = (m < w) ? m : w;
-        }
-    }
-    return w;
-}
-
-/* Steps 3-5 for one (n_inputs, conjunction) pair. */
-static inline fsmc_real_t fsmc_infer_(const fsmc_fis_t *fis, int32_t n_inputs, int32_t product,
-                                      const fsmc_fis_mu_t *mu)
-{
-    fsmc_real_t num = FSMC_R(0.0);
-    fsmc_real_t den = FSMC_R(0.0);
-    const int32_t n_rules = fis->n_rules;
-    int32_t r, t;
-    if (fis->defuzzifier == FSMC_DEFUZZ_MAX_AGGREGATION) {
-        fsmc_real_t wt[FSMC_FIS_MAX_TERMS];
-        for (t = 0; t < fis->n_out; ++t) {
-            wt[t] = FSMC_R(0.0);
-        }
-        for (r = 0; r < n_rules; ++r) {
-            const fsmc_real_t w = fsmc_strength_(fis->rules[r], n_inputs, product, mu);
-            const int32_t o = fis->rule_out[r];
-            wt[o] = (w > wt[o]) ? w : wt[o]; /* W_t = max over the rules of term t */
-        }
-        for (t = 0; t < fis->n_out; ++t) { /* sums in term order */
-            num = num + wt[t] * fis->singletons[t];
-            den = den + wt[t];
-        }
-    } else {
-        for (r = 0; r < n_rules; ++r) { /* sums in rule order (Eq. 8) */
-            const fsmc_real_t w = fsmc_strength_(fis->rules[r], n_inputs, product, mu);
-            num = num + w * fis->singletons[fis->rule_out[r]];
-            den = den + w;
-        }
-    }
-    if (den == FSMC_R(0.0)) {
-        return fis->default_value; /* 5. no rule fired */
-    }
-    return num / den;
+    return fsmc_fuzzify_(fis, fis->n_inputs, x, mu);
 }
 
 fsmc_real_t fsmc_fis_infer(const fsmc_fis_t *fis, const fsmc_fis_mu_t *mu)

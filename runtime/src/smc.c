@@ -5,6 +5,84 @@
  */
 #include "fsmc/smc.h"
 
+#include "fis_kernels.h" /* inlined, specialised inference: the tuners' input counts are fixed */
+
+/* Steps 3-5 of a 2-input tuner (slope, intercept), one specialised copy per conjunction. */
+static inline fsmc_real_t fsmc_smc_infer2_(const fsmc_fis_t *fis, const fsmc_fis_mu_t *mu)
+{
+    return (fis->conjunction == FSMC_CONJ_PRODUCT) ? fsmc_infer_(fis, 2, 1, mu)
+                                                   : fsmc_infer_(fis, 2, 0, mu);
+}
+
+/*
+ * Slope and intercept tuners with identical inputs and antecedents (the paper's Tables 1 and 2),
+ * both weighted averages: one pass computes each rule strength once for both sums. The operations
+ * are exactly those of two separate fsmc_infer_ calls (the two denominators are the same sum of
+ * the same strengths, bit for bit); rules of strength 0 are skipped as in fsmc_infer_.
+ */
+static inline void fsmc_smc_pair_(const fsmc_fis_t *a, const fsmc_fis_t *b, int32_t product,
+                                  const fsmc_fis_mu_t *mu, fsmc_real_t *ya, fsmc_real_t *yb)
+{
+    fsmc_real_t num_a = FSMC_R(0.0);
+    fsmc_real_t num_b = FSMC_R(0.0);
+    fsmc_real_t den = FSMC_R(0.0);
+    const int32_t n_rules = a->n_rules;
+    int32_t r;
+    for (r = 0; r < n_rules; ++r) { /* sums in rule order (Eq. 8) */
+        const fsmc_real_t w = fsmc_strength_(a->rules[r], 2, product, mu);
+        if (w != FSMC_R(0.0)) {
+            num_a = num_a + w * a->singletons[a->rule_out[r]];
+            num_b = num_b + w * b->singletons[b->rule_out[r]];
+            den = den + w;
+        }
+    }
+    if (den == FSMC_R(0.0)) {
+        *ya = a->default_value; /* no rule fired */
+        *yb = b->default_value;
+    } else {
+        *ya = num_a / den;
+        *yb = num_b / den;
+    }
+}
+
+static inline void fsmc_smc_infer2_pair_(const fsmc_fis_t *a, const fsmc_fis_t *b,
+                                         const fsmc_fis_mu_t *mu, fsmc_real_t *ya,
+                                         fsmc_real_t *yb)
+{
+    if (a->conjunction == FSMC_CONJ_PRODUCT) {
+        fsmc_smc_pair_(a, b, 1, mu, ya, yb);
+    } else {
+        fsmc_smc_pair_(a, b, 0, mu, ya, yb);
+    }
+}
+
+/* 1 if fsmc_smc_pair_ may evaluate slope and intercept together (see there). */
+static int32_t fsmc_smc_share_rules_(const fsmc_fis_t *a, const fsmc_fis_t *b)
+{
+    int32_t r;
+    if (!fsmc_fis_same_inputs(a, b) || a->n_rules != b->n_rules ||
+        a->conjunction != b->conjunction || a->defuzzifier != FSMC_DEFUZZ_WEIGHTED_AVERAGE ||
+        b->defuzzifier != FSMC_DEFUZZ_WEIGHTED_AVERAGE) {
+        return 0;
+    }
+    for (r = 0; r < a->n_rules; ++r) {
+        if (a->rules[r][0] != b->rules[r][0] || a->rules[r][1] != b->rules[r][1]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* The gain tuner (1 input): fsmc_fis_eval(fis, &s), NaN when s is NaN. */
+static inline fsmc_real_t fsmc_smc_gain_(const fsmc_fis_t *fis, fsmc_real_t s)
+{
+    fsmc_fis_mu_t mu;
+    if (!fsmc_fuzzify_(fis, 1, &s, &mu)) {
+        return (fsmc_real_t)NAN;
+    }
+    return fsmc_infer_(fis, 1, 0, &mu); /* one antecedent: the conjunction is moot */
+}
+
 static fsmc_status_t fsmc_smc_check_fis_(const fsmc_fis_t *fis, int32_t n_inputs)
 {
     if (fis == 0) {
@@ -46,6 +124,7 @@ fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg)
     obj->cfg = *cfg;
     obj->neg_sigma = -cfg->sigma;
     obj->share_inputs = fsmc_fis_same_inputs(cfg->slope, cfg->intercept);
+    obj->share_rules = fsmc_smc_share_rules_(cfg->slope, cfg->intercept);
     fsmc_smc_reset(obj);
     return FSMC_OK;
 }
@@ -81,6 +160,7 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     fsmc_real_t x[2];
     fsmc_real_t e, e_dot, lam, gamma, s, s_nom, k, u_eq, u_sw, u;
     int32_t quadrant; /* e * e_dot > 0: first or third quadrant of the phase plane */
+    int32_t gate;
 
     if (obj == 0 || out == 0) {
         return FSMC_ERR_NULL;
@@ -97,15 +177,8 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     x[1] = e_dot;
     quadrant = (e * e_dot > FSMC_R(0.0)) ? 1 : 0;
 
-    lam = cfg->lam0; /* 1/s, Table 1 */
-    if (cfg->slope != 0) {
-        (void)fsmc_fis_fuzzify(cfg->slope, x, &mu); /* x is finite here */
-        lam = fsmc_fis_infer(cfg->slope, &mu);
-    }
-
-    gamma = FSMC_R(0.0); /* m/s, Table 2, Eq. 9 */
+    gate = 0; /* intercept tuner on for this step */
     if (cfg->intercept != 0) {
-        int32_t gate;
         if (cfg->gating == FSMC_GATE_ALWAYS) {
             gate = 1;
         } else if (cfg->gating == FSMC_GATE_INITIAL) {
@@ -113,17 +186,29 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
         } else {
             gate = quadrant;
         }
-        if (gate) {
-            if (!obj->share_inputs) {
-                (void)fsmc_fis_fuzzify(cfg->intercept, x, &mu);
-            }
-            gamma = fsmc_fis_infer(cfg->intercept, &mu);
+    }
+
+    lam = cfg->lam0;     /* 1/s, Table 1 */
+    gamma = FSMC_R(0.0); /* m/s, Table 2, Eq. 9 */
+    if (cfg->slope != 0) {
+        (void)fsmc_fuzzify_(cfg->slope, 2, x, &mu); /* x is finite here */
+        if (gate && obj->share_rules) {
+            fsmc_smc_infer2_pair_(cfg->slope, cfg->intercept, &mu, &lam, &gamma);
+            gate = 0; /* gamma done */
+        } else {
+            lam = fsmc_smc_infer2_(cfg->slope, &mu);
         }
+    }
+    if (gate) {
+        if (!obj->share_inputs) {
+            (void)fsmc_fuzzify_(cfg->intercept, 2, x, &mu);
+        }
+        gamma = fsmc_smc_infer2_(cfg->intercept, &mu);
     }
 
     s = fsmc_surface_eval(lam, gamma, e, e_dot);         /* m/s, Eqs. 2, 9 */
     s_nom = e_dot + cfg->lam0 * e;                       /* m/s */
-    k = (cfg->gain != 0) ? fsmc_fis_eval(cfg->gain, &s) : cfg->k0; /* N, Section 4 */
+    k = (cfg->gain != 0) ? fsmc_smc_gain_(cfg->gain, s) : cfg->k0; /* N, Section 4 */
 
     /* N, equivalent control of Eq. (12) with the model estimates */
     u_eq = cfg->c_hat * w * FSMC_FABS(w) + cfg->d_hat +

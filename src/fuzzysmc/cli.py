@@ -198,7 +198,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-figures", action="store_true", help="skip the figures")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=cmd_reproduce)
+
+    from fuzzysmc import export
+
+    export.add_parser(sub, parents=[common])
+    _add_extension_commands(sub, common)
     return parser
+
+
+def _add_extension_commands(sub: Any, common: argparse.ArgumentParser) -> None:
+    """Subcommands implemented beside the CLI (Monte Carlo studies, the scenario suite)."""
+    from fuzzysmc.montecarlo import commands
+
+    before = set(sub.choices)
+    commands.add_parsers(sub)
+    for name in sorted(set(sub.choices) - before):
+        handler = sub.choices[name].get_default("handler")
+        if handler is not None:
+            sub.choices[name].set_defaults(func=_adapt(handler))
+
+
+def _adapt(handler: Any) -> Any:
+    """A ``handler(args) -> int`` as a ``func(args, out, err) -> int``."""
+
+    def func(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+        code: int = handler(args)
+        return code
+
+    return func
 
 
 # --------------------------------------------------------------------------------------------------

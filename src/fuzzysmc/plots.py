@@ -354,12 +354,53 @@ def study_figures(
         _fig_thrust,
         _fig_verdict,
     ]
-    out: list[FigureInfo] = []
-    with _pyplot() as plt, Progress(len(makers), "figures", unit="fig", enabled=progress) as bar:
-        for make in makers:
-            out += make(plt, directory, pk, cells, metrics)
-            bar.advance()
-    return out
+    workers = _figure_workers(len(makers))
+    out: list[list[FigureInfo]] = [[] for _ in makers]
+    with Progress(len(makers), "figures", unit="fig", enabled=progress) as bar:
+        if workers <= 1:
+            with _pyplot() as plt:
+                for i, make in enumerate(makers):
+                    out[i] = make(plt, directory, pk, cells, metrics)
+                    bar.advance()
+        else:
+            # matplotlib is single-threaded: draw in forked worker processes, which inherit the
+            # study's arrays instead of receiving them pickled.
+            import concurrent.futures as cf
+            import multiprocessing as mp
+
+            global _FIG_JOB
+            _FIG_JOB = (makers, directory, pk, cells, metrics)
+            try:
+                with cf.ProcessPoolExecutor(workers, mp_context=mp.get_context("fork")) as pool:
+                    futures = {pool.submit(_draw_one, i): i for i in range(len(makers))}
+                    for fut in cf.as_completed(futures):
+                        out[futures[fut]] = fut.result()
+                        bar.advance()
+            finally:
+                _FIG_JOB = None
+    return [f for group in out for f in group]
+
+
+_FIG_JOB: tuple[Any, ...] | None = None
+
+
+def _figure_workers(n_figures: int) -> int:
+    """Processes for drawing: the cores available, when ``fork`` exists (POSIX)."""
+    import multiprocessing as mp
+    import os
+
+    if "fork" not in mp.get_all_start_methods():
+        return 1
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, min(n_figures, cores or 1))
+
+
+def _draw_one(index: int) -> list[FigureInfo]:
+    assert _FIG_JOB is not None
+    makers, directory, pk, cells, metrics = _FIG_JOB
+    with _pyplot() as plt:
+        result: list[FigureInfo] = makers[index](plt, directory, pk, cells, metrics)
+    return result
 
 
 P = "case1-descend-z_minus_zd"

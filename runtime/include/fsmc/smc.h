@@ -51,6 +51,7 @@ typedef struct {
     int32_t share_inputs;  /* slope and intercept FIS have identical inputs: fuzzify once */
     int32_t started;       /* a finite step has been taken since init/reset */
     int32_t gate_latched;  /* INITIAL gate value (0/1) once started */
+    int32_t share_rules;   /* ... and identical antecedents: one rule pass for both tuners */
 } fsmc_smc_t;
 
 /* Output of one step: the command and the signals logged by the simulator. */

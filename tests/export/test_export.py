@@ -1,0 +1,432 @@
+"""``fuzzysmc export-c``: the exported C controller, compiled with the system compiler, reproduces the
+Python reference in closed loop; two exports link into one binary; bad input exits 2."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import fuzzysmc
+from fuzzysmc.export import ExportError, add_parser, c_identifier_problem, export_c, find_runtime
+from fuzzysmc.result import Result
+
+CC = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
+RUNTIME = find_runtime()
+needs_cc = pytest.mark.skipif(
+    CC is None or RUNTIME is None, reason="needs a C compiler and the runtime sources"
+)
+RTOL = 1e-9
+COLUMNS = ("t", "z", "w", "u", "s", "lam", "gamma", "k")
+CFLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-ffp-contract=off"]
+
+
+def _compile(src_dir: Path, name: str, *, use_float: bool = False) -> Path:
+    """Build main_<name> with one direct compiler call (runtime sources included)."""
+    assert CC is not None and RUNTIME is not None
+    exe = src_dir / f"demo_{name}{'_f' if use_float else ''}"
+    cmd = [CC, *CFLAGS, f"-I{RUNTIME / 'include'}", f"-I{src_dir}"]
+    if use_float:
+        cmd.append("-DFSMC_USE_FLOAT=1")
+    cmd += [str(src_dir / f"main_{name}.c"), str(src_dir / f"{name}_config.c")]
+    cmd += sorted(str(p) for p in (RUNTIME / "src").glob("*.c"))
+    cmd += ["-lm", "-o", str(exe)]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return exe
+
+
+def _run_demo(exe: Path, *args: str) -> tuple[int, dict[str, np.ndarray]]:
+    proc = subprocess.run([str(exe), *args], capture_output=True, text=True, timeout=120)
+    lines = proc.stdout.splitlines()
+    assert lines[0] == ",".join(COLUMNS)
+    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]], dtype=np.float64)
+    data = data.reshape(-1, len(COLUMNS))
+    return proc.returncode, {c: data[:, j] for j, c in enumerate(COLUMNS)}
+
+
+def _reference(res: Result) -> dict[str, np.ndarray]:
+    out = {"t": res.time, "z": res.traces["z"], "w": res.traces["w"], "u": res.traces["u_cmd"]}
+    for k in ("s", "lam", "gamma", "k"):
+        out[k] = res.signals[k] if k in res.signals else np.full(res.n, np.nan)
+    return out
+
+
+def _assert_matches(got: dict[str, np.ndarray], res: Result, rtol: float = RTOL) -> None:
+    ref = _reference(res)
+    for c in COLUMNS:
+        a, b = got[c], ref[c]
+        assert a.shape == b.shape, c
+        finite = np.isfinite(b)
+        scale = max(float(np.max(np.abs(b[finite]))) if finite.any() else 0.0, 1e-300)
+        np.testing.assert_allclose(a, b, rtol=rtol, atol=rtol * scale, err_msg=c)
+
+
+def _scenario(name: str, **overrides: object) -> fuzzysmc.Scenario:
+    return fuzzysmc.load_scenario(name, overrides={"simulation.t_final": 15.0, **overrides})
+
+
+# ------------------------------------------------------------------ closed loop vs python
+
+
+CASES = {
+    "fsmc_all": ("paper_case1_fsmc_all", {}),
+    "smc_case2": ("paper_case2_smc", {}),
+    "pid": ("paper_case1_smc", {"controller.kind": "pid"}),
+    # the integrator's general path and every controller option
+    "general": (
+        "paper_case2_fsmc_all",
+        {
+            "controller.error": "zd_minus_z",
+            "controller.gating": "initial",
+            "controller.switching": "tanh",
+            "controller.slope.conjunction": "product",
+            "controller.gain.defuzzifier": "max_aggregation",
+            "actuator.tau": 0.1,
+            "actuator.rate_max": 400.0,
+            "actuator.thrust_max": 300.0,
+            "plant.mass_amplitude": 0.1,
+            "plant.damping_amplitude": 0.2,
+            "plant.w0": 0.3,
+            "disturbance.amplitude": 4.0,
+            "disturbance.bias": 2.0,
+            "reference.kind": "smooth_step",
+            "reference.tau": 3.0,
+            "simulation.t_final": 8.0,
+        },
+    ),
+    "sine": ("paper_case1_sine_fsmc_all", {"simulation.t_final": 8.0}),
+}
+
+
+@needs_cc
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_demo_matches_python_reference(case: str, tmp_path: Path) -> None:
+    scenario, overrides = CASES[case]
+    sc = _scenario(scenario, **overrides)
+    export_c(sc, tmp_path / "exp", name="ctl")
+    code, got = _run_demo(_compile(tmp_path / "exp", "ctl"))
+    py = fuzzysmc.simulate(sc, backend="python")
+    assert code == 0 and py.status == "ok"
+    _assert_matches(got, py)
+
+
+@needs_cc
+def test_noise_off_matches_sigma_zero(tmp_path: Path) -> None:
+    sc = _scenario("paper_case1_fsmc_slope")
+    assert sc.disturbance.sigma > 0
+    export_c(sc, tmp_path / "exp", name="quiet", noise="off")
+    assert "Noise is OFF" in (tmp_path / "exp" / "main_quiet.c").read_text()
+    _, got = _run_demo(_compile(tmp_path / "exp", "quiet"))
+    quiet = fuzzysmc.simulate(sc.with_overrides({"disturbance.sigma": 0.0}), backend="python")
+    _assert_matches(got, quiet)
+
+
+@needs_cc
+def test_divergence_stops_like_the_reference(tmp_path: Path) -> None:
+    sc = _scenario("paper_case1_smc", **{"plant.depth_limit": 2.0})
+    export_c(sc, tmp_path / "exp", name="deep")
+    code, got = _run_demo(_compile(tmp_path / "exp", "deep"))
+    py = fuzzysmc.simulate(sc, backend="python")
+    assert py.status == "diverged" and code == 1
+    _assert_matches(got, py)
+
+
+@needs_cc
+def test_step_limit_argument(tmp_path: Path) -> None:
+    export_c(_scenario("paper_case1_smc"), tmp_path / "exp", name="a")
+    _, got = _run_demo(_compile(tmp_path / "exp", "a"), "25")
+    assert got["t"].shape == (25,)
+
+
+@needs_cc
+def test_float_build_runs_close_to_double(tmp_path: Path) -> None:
+    sc = _scenario("paper_case1_fsmc_all")
+    export_c(sc, tmp_path / "exp", name="f32")
+    code, got = _run_demo(_compile(tmp_path / "exp", "f32", use_float=True))
+    py = fuzzysmc.simulate(sc, backend="python")
+    assert code == 0
+    # float has 24-bit mantissas: the trajectory agrees to the mm (the controller keeps it on the
+    # surface), not to the last bit
+    np.testing.assert_allclose(got["z"], py.traces["z"], atol=1e-3)
+    np.testing.assert_allclose(got["lam"], py.signals["lam"], atol=1e-4)
+
+
+@needs_cc
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="needs cmake")
+def test_cmake_build(tmp_path: Path) -> None:
+    sc = _scenario("paper_case1_fsmc_all", **{"simulation.t_final": 5.0})
+    export_c(sc, tmp_path / "exp", name="ap")
+    build = tmp_path / "build"
+    subprocess.run(
+        ["cmake", "-S", str(tmp_path / "exp"), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"],
+        check=True,
+        capture_output=True,
+    )
+    subprocess.run(["cmake", "--build", str(build)], check=True, capture_output=True)
+    code, got = _run_demo(build / "main_ap")
+    assert code == 0
+    _assert_matches(got, fuzzysmc.simulate(sc, backend="python"))
+
+
+# ------------------------------------------------------------------ two controllers, one binary
+
+TWO_MAIN = r"""
+#include <stdio.h>
+#include "left_config.h"
+#include "right_config.h"
+
+int main(void)
+{
+    fsmc_smc_t a, b;
+    fsmc_smc_out_t oa, ob;
+    if (fsmc_smc_init(&a, &left_smc_cfg) != FSMC_OK || fsmc_smc_init(&b, &right_smc_cfg) != FSMC_OK)
+        return 2;
+    if (fsmc_smc_step(&a, 0.0, 1.0, 0.1, 10.0, 0.0, 0.0, &oa) != FSMC_OK ||
+        fsmc_smc_step(&b, 0.0, 1.0, 0.1, 10.0, 0.0, 0.0, &ob) != FSMC_OK)
+        return 3;
+    printf("%.17g %.17g %.17g %.17g\n", oa.u, ob.u, (double)left_dt, (double)right_dt);
+    return 0;
+}
+"""
+
+
+@needs_cc
+def test_two_exports_link_into_one_binary(tmp_path: Path) -> None:
+    assert CC is not None and RUNTIME is not None
+    left = _scenario("paper_case1_fsmc_all")
+    right = _scenario("paper_case2_fsmc_slope", **{"simulation.dt": 0.02})
+    export_c(left, tmp_path / "left", name="left")
+    export_c(right, tmp_path / "right", name="right")
+    main = tmp_path / "two.c"
+    main.write_text(TWO_MAIN)
+    objs = []
+    for n in ("left", "right"):  # every defined external symbol carries the prefix
+        obj = tmp_path / f"{n}_config.o"
+        subprocess.run(
+            [
+                CC,
+                *CFLAGS,
+                "-c",
+                f"-I{RUNTIME / 'include'}",
+                str(tmp_path / n / f"{n}_config.c"),
+                "-o",
+                str(obj),
+            ],
+            check=True,
+        )
+        nm = subprocess.run(["nm", "--defined-only", str(obj)], capture_output=True, text=True)
+        if nm.returncode == 0:
+            rows = [ln.split() for ln in nm.stdout.splitlines() if len(ln.split()) == 3]
+            assert all(kind not in "Tt" for _, kind, _ in rows), rows  # data only, no code
+            names = [name for _, kind, name in rows if kind.isupper()]
+            assert names and all(s.startswith(f"{n}_") for s in names), names
+            manifest = json.loads((tmp_path / n / "manifest.json").read_text())
+            assert sorted(names) == sorted(manifest["symbols"])
+        objs.append(str(obj))
+    exe = tmp_path / "two"
+    subprocess.run(
+        [
+            CC,
+            *CFLAGS,
+            f"-I{RUNTIME / 'include'}",
+            f"-I{tmp_path / 'left'}",
+            f"-I{tmp_path / 'right'}",
+            str(main),
+            *objs,
+            *sorted(str(p) for p in (RUNTIME / "src").glob("*.c")),
+            "-lm",
+            "-o",
+            str(exe),
+        ],
+        check=True,
+    )
+    out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
+    u_left, u_right, dt_left, dt_right = (float(v) for v in out)
+    assert (dt_left, dt_right) == (0.01, 0.02)
+    # the same state through the two controllers, in C and in the Python reference
+    from fuzzysmc.build import build_controller
+    from fuzzysmc.reference import RefSample
+
+    for sc, u in ((left, u_left), (right, u_right)):
+        ctrl = build_controller(sc.controller, sc.simulation.dt)
+        ctrl.reset(1)
+        one = np.ones(1)
+        ref = RefSample(10.0 * one, 0.0 * one, 0.0 * one)
+        u_py, _ = ctrl.step(0.0, 1.0 * one, 0.1 * one, ref)
+        assert u == float(np.asarray(u_py)[0])
+
+
+@needs_cc
+def test_capacity_guard(tmp_path: Path) -> None:
+    """Data exported for the default capacities refuses to compile against smaller ones."""
+    assert CC is not None and RUNTIME is not None
+    export_c(_scenario("paper_case1_fsmc_all"), tmp_path / "exp", name="big")
+    proc = subprocess.run(
+        [
+            CC,
+            *CFLAGS,
+            "-DFSMC_FIS_MAX_TERMS=3",
+            "-c",
+            f"-I{RUNTIME / 'include'}",
+            str(tmp_path / "exp" / "big_config.c"),
+            "-o",
+            str(tmp_path / "big.o"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode != 0 and "FSMC_FIS_MAX_TERMS >= 7" in proc.stderr
+
+
+@needs_cc
+def test_every_exportable_shipped_scenario_compiles(tmp_path: Path) -> None:
+    assert CC is not None and RUNTIME is not None
+    n = 0
+    for name in sorted(fuzzysmc.list_scenarios()):
+        sc = fuzzysmc.load_scenario(name)
+        try:
+            export_c(sc, tmp_path / name, noise="off")
+        except ExportError:
+            continue
+        stem = sc.name
+        for src in (f"{stem}_config.c", f"main_{stem}.c"):
+            subprocess.run(
+                [
+                    CC,
+                    *CFLAGS,
+                    "-fsyntax-only",
+                    f"-I{RUNTIME / 'include'}",
+                    f"-I{tmp_path / name}",
+                    str(tmp_path / name / src),
+                ],
+                check=True,
+            )
+        n += 1
+    assert n >= 10
+
+
+# ------------------------------------------------------------------ files, names, errors
+
+
+def test_files_and_manifest(tmp_path: Path) -> None:
+    files = export_c(_scenario("paper_case1_fsmc_gain"), tmp_path / "exp")
+    names = sorted(p.name for p in files)
+    stem = "paper_case1_fsmc_gain"
+    assert names == sorted(
+        [
+            "CMakeLists.txt",
+            f"{stem}_config.c",
+            f"{stem}_config.h",
+            f"main_{stem}.c",
+            "manifest.json",
+            "scenario.toml",
+        ]
+    )
+    manifest = json.loads((tmp_path / "exp" / "manifest.json").read_text())
+    assert manifest["kind"] == "fuzzysmc.export"
+    assert manifest["symbols"] == [f"{stem}_gain", f"{stem}_smc_cfg", f"{stem}_dt"]
+    # the resolved scenario reads back to the same scenario
+    again = fuzzysmc.load_scenario(tmp_path / "exp" / "scenario.toml")
+    assert again.digest() == _scenario("paper_case1_fsmc_gain").digest()
+
+
+def test_exact_literals(tmp_path: Path) -> None:
+    """Every real is written as the shortest decimal that reads back to the same double."""
+    sc = _scenario("paper_case1_fsmc_intercept")
+    export_c(sc, tmp_path / "exp", name="x")
+    text = (tmp_path / "exp" / "x_config.c").read_text()
+    assert "FSMC_R(-0.3333333333333333)" in text and "FSMC_R(0.16666666666666666)" in text
+
+
+@pytest.mark.parametrize(
+    "name", ["1abc", "a-b", "int", "__x", "_Abc", "fsmc_x", "fsmc", "has space", ""]
+)
+def test_invalid_names(name: str, tmp_path: Path) -> None:
+    assert c_identifier_problem(name) is not None
+    with pytest.raises(ExportError, match="name"):
+        export_c(_scenario("paper_case1_smc"), tmp_path / "exp", name=name)
+    assert not (tmp_path / "exp").exists()
+
+
+@pytest.mark.parametrize("name", ["ap", "left_ctrl", "_x", "AUV2", "Fsmc2"])
+def test_valid_names(name: str) -> None:
+    assert c_identifier_problem(name) is None
+
+
+def test_python_only_controller_is_refused(tmp_path: Path) -> None:
+    sc = _scenario("paper_case1_smc", **{"controller.kind": "super_twisting"})
+    with pytest.raises(ExportError, match="python-only"):
+        export_c(sc, tmp_path / "exp")
+    assert not (tmp_path / "exp").exists()
+
+
+def test_python_only_feature_is_refused(tmp_path: Path) -> None:
+    sc = fuzzysmc.load_scenario("suite_sensor_10hz")
+    with pytest.raises(ExportError, match="does not implement"):
+        export_c(sc, tmp_path / "exp")
+
+
+def test_existing_directories(tmp_path: Path) -> None:
+    sc = _scenario("paper_case1_smc")
+    export_c(sc, tmp_path / "exp", name="a")
+    export_c(sc, tmp_path / "exp", name="b")  # a previous export is replaced
+    assert sorted(p.name for p in (tmp_path / "exp").glob("*_config.c")) == ["b_config.c"]
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep me")
+    from fuzzysmc.rundir import RunDirError
+
+    with pytest.raises(RunDirError):
+        export_c(sc, foreign, name="a")
+    assert (foreign / "notes.txt").read_text() == "keep me"
+
+
+# ------------------------------------------------------------------ command line
+
+
+def _cli(argv: list[str]) -> tuple[int, str, str]:
+    parser = argparse.ArgumentParser(prog="fuzzysmc")
+    add_parser(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(argv)
+    out, err = io.StringIO(), io.StringIO()
+    code = args.func(args, out, err)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_cli_ok(tmp_path: Path) -> None:
+    code, out, err = _cli(
+        [
+            "export-c",
+            "paper_case1_fsmc_all",
+            "--out",
+            str(tmp_path / "ap"),
+            "--name",
+            "ap",
+            "--set",
+            "simulation.t_final=5",
+        ]
+    )
+    assert code == 0 and err == ""
+    assert "ap_config.c" in out and (tmp_path / "ap" / "main_ap.c").is_file()
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["paper_case1_smc", "--name", "9lives"], "not a C identifier"),
+        (["paper_case1_smc", "--set", "controller.kind=cascaded"], "python-only"),
+        (["no_such_scenario"], "unknown scenario"),
+        (["paper_case1_smc", "--set", "controller.k=-1"], "controller.k"),
+    ],
+)
+def test_cli_bad_input_exits_2(argv: list[str], needle: str, tmp_path: Path) -> None:
+    code, out, err = _cli(["export-c", *argv, "--out", str(tmp_path / "x")])
+    assert code == 2 and out == ""
+    assert err.startswith("error: ") and err.count("\n") == 1 and needle in err
+    assert not (tmp_path / "x").exists()
