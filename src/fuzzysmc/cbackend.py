@@ -42,8 +42,17 @@ CBackendUnavailable = cb.CBackendUnavailable
 # Fields of the run dataclasses that the C runtime implements; any other field must keep its default.
 _SUPPORTED: dict[type, frozenset[str]] = {
     DepthPlant: frozenset(
-        {"mass", "damping", "mass_amplitude", "mass_period", "damping_amplitude",
-         "damping_period", "z0", "w0", "depth_limit"}
+        {
+            "mass",
+            "damping",
+            "mass_amplitude",
+            "mass_period",
+            "damping_amplitude",
+            "damping_period",
+            "z0",
+            "w0",
+            "depth_limit",
+        }
     ),
     Actuator: frozenset({"thrust_max", "rate_max", "tau"}),
     Disturbance: frozenset({"sigma", "hold", "bias", "amplitude", "period", "phase", "bound"}),
@@ -144,14 +153,25 @@ def _runs_array(runs: Sequence[RunSpec], timing: Timing) -> tuple[Any, list[np.n
         p, a, d, ref = r.plant, r.actuator, r.disturbance, r.reference
         hs = hold_steps(d, timing)
         arr[i]["plant"] = (
-            p.mass, p.damping, p.mass_amplitude, p.mass_period, p.damping_amplitude,
+            p.mass,
+            p.damping,
+            p.mass_amplitude,
+            p.mass_period,
+            p.damping_amplitude,
             p.damping_period,
         )
         arr[i]["actuator"] = (a.rate_max, a.thrust_max, a.tau)
         arr[i]["dist"] = (d.bias, d.amplitude, d.period, d.phase)
         arr[i]["ref"] = (
-            _REF_KINDS[ref.kind], ref.z_start, ref.z_final, ref.t_step, ref.tau, ref.offset,
-            ref.amplitude, ref.period, ref.phase,
+            _REF_KINDS[ref.kind],
+            ref.z_start,
+            ref.z_final,
+            ref.t_step,
+            ref.tau,
+            ref.offset,
+            ref.amplitude,
+            ref.period,
+            ref.phase,
         )
         arr[i]["z0"], arr[i]["w0"], arr[i]["depth_limit"] = p.z0, p.w0, p.depth_limit
         arr[i]["hold_steps"] = hs
@@ -190,7 +210,9 @@ def simulate_runs(spec: ControllerSpec, runs: Sequence[RunSpec], timing: Timing)
     results = []
     for i, r in enumerate(runs):
         nv = int(out["n_valid"][i])
-        traces = {name: np.array(out[c][i, :nv], dtype=np.float64) for name, c in _TRACE_MAP.items()}
+        traces = {
+            name: np.array(out[c][i, :nv], dtype=np.float64) for name, c in _TRACE_MAP.items()
+        }
         signals = (
             {}
             if spec.kind == "pid"
