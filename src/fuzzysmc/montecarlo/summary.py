@@ -433,6 +433,8 @@ def write_report(
     else:
         worst_dir = out_dir / "worst"
         worst_dir.mkdir(exist_ok=True)
+        for old in worst_dir.glob("run-*.toml"):  # a previous report's list
+            old.unlink()
         for c, rows in summary["worst"].items():
             for w in rows:
                 target = worst_dir / f"run-{w['run']:06d}-{c}.toml"
