@@ -6,8 +6,8 @@ cd "$(dirname "$0")/.."
 source scripts/_venv.sh
 ensure_venv test
 
-echo "== ruff check";         "$VENV/bin/ruff" check src tests benchmarks examples
-echo "== ruff format --check"; "$VENV/bin/ruff" format --check src tests benchmarks examples
+echo "== ruff check";         "$VENV/bin/ruff" check src tests benchmarks examples scripts
+echo "== ruff format --check"; "$VENV/bin/ruff" format --check src tests benchmarks examples scripts
 echo "== mypy --strict src";  "$VENV/bin/mypy" --strict src
 if [ -f runtime/scripts/test_matrix.sh ]; then
   echo "== C runtime: {float,double} x {-O0,-O2} + ASan/UBSan"
