@@ -1,6 +1,7 @@
 # fsmc: C99 runtime of fuzzysmc (sliding mode depth control with fuzzy tuning).
 #
-#   fsmc             controllers (FIS, surface, SMC / fuzzy-tuned SMC, PID): what a vehicle links
+#   fsmc             controllers (FIS, surface, SMC / fuzzy-tuned SMC, PID, baselines) and
+#                    estimators: what a vehicle links
 #   fsmc_sim         host-only closed-loop simulation + batch entry point (links fsmc)
 #   fsmc_sim_shared  SHARED library with both, for Python ctypes (FSMC_BUILD_SHARED_SIM=ON)
 #
@@ -73,7 +74,7 @@ function(fsmc_public_usage tgt)
   fsmc_configure_target(${tgt})
 endfunction()
 
-set(FSMC_CORE_SOURCES src/fis.c src/smc.c src/pid.c)
+set(FSMC_CORE_SOURCES src/fis.c src/smc.c src/pid.c src/estimators.c src/baselines.c)
 set(FSMC_SIM_SOURCES src/sim_models.c src/sim_metrics.c src/sim_batch.c)
 
 add_library(fsmc ${FSMC_CORE_SOURCES})

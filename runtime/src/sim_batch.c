@@ -1,7 +1,8 @@
 /*
  * Closed-loop simulator and batch entry point (docs/architecture.md "Simulator").
  *
- * For each control step k (t_k = k dt): reference at t_k; controller on the true state at t_k;
+ * For each control step k (t_k = k dt): reference at t_k; sensor + estimator when configured;
+ * controller on the true state (or the estimate) at t_k; dead-band and thrust map;
  * actuator rate limit + saturation; log sample k; `substeps` RK4 steps of h = dt/substeps with the
  * command held (ZOH) and the noise sample noise[j / hold_steps] held over sub-step j; then the
  * divergence check (non-finite state or |z| > depth_limit stops the run, later samples are NaN).
@@ -11,50 +12,156 @@
 
 static int fsmc_isnan_(fsmc_real_t x) { return x != x; }
 
-/* Controller of one run (either kind), built from the batch configuration. */
+/* Controller of one run (any kind) and its estimator, built from the batch configuration. */
 typedef struct {
     int32_t kind;
     fsmc_smc_t smc;
     fsmc_pid_t pid;
+    fsmc_stsmc_t stsmc;
+    fsmc_ismc_t ismc;
+    fsmc_cascade_t cascade;
+    int32_t has_est;
+    fsmc_est_t est;
 } fsmc_sim_ctrl_;
+
+/* Every signal a controller step may produce (NaN where it does not apply). */
+typedef struct {
+    fsmc_real_t u, s, s_nom, lam, gamma, k, u_eq, u_sw, v, integral, w_d, u_ff, nonfinite;
+} fsmc_sim_sig_;
 
 static fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *cfg,
                                          fsmc_real_t dt, fsmc_real_t *phi)
 {
+    fsmc_status_t st;
     c->kind = cfg->kind;
-    if (cfg->kind == FSMC_CTRL_SMC) {
+    c->has_est = 0;
+    switch (cfg->kind) {
+    case FSMC_CTRL_SMC:
         *phi = cfg->smc.phi;
-        return fsmc_smc_init(&c->smc, &cfg->smc);
-    }
-    if (cfg->kind == FSMC_CTRL_PID) {
+        st = fsmc_smc_init(&c->smc, &cfg->smc);
+        break;
+    case FSMC_CTRL_PID: {
         fsmc_pid_cfg_t pid = cfg->pid;
         pid.dt = dt;
         *phi = (fsmc_real_t)NAN; /* no boundary layer: t_reach never happens */
-        return fsmc_pid_init(&c->pid, &pid);
+        st = fsmc_pid_init(&c->pid, &pid);
+        break;
     }
-    return FSMC_ERR_CONFIG;
+    case FSMC_CTRL_STSMC: {
+        fsmc_stsmc_cfg_t g = cfg->stsmc;
+        g.dt = dt;
+        *phi = cfg->phi;
+        st = fsmc_stsmc_init(&c->stsmc, &g);
+        break;
+    }
+    case FSMC_CTRL_ISMC: {
+        fsmc_ismc_cfg_t g = cfg->ismc;
+        g.dt = dt;
+        *phi = cfg->phi;
+        st = fsmc_ismc_init(&c->ismc, &g);
+        break;
+    }
+    case FSMC_CTRL_CASCADE: {
+        fsmc_cascade_cfg_t g = cfg->cascade;
+        g.dt = dt;
+        *phi = cfg->phi;
+        st = fsmc_cascade_init(&c->cascade, &g);
+        break;
+    }
+    default:
+        return FSMC_ERR_CONFIG;
+    }
+    if (st != FSMC_OK) {
+        return st;
+    }
+    if (cfg->est.kind != FSMC_EST_NONE) {
+        fsmc_est_cfg_t e = cfg->est;
+        e.dt = dt;
+        c->has_est = 1;
+        return fsmc_est_init(&c->est, &e);
+    }
+    return FSMC_OK;
+}
+
+static void fsmc_sim_sig_from_bl_(fsmc_sim_sig_ *sig, const fsmc_baseline_out_t *o)
+{
+    sig->u = o->u;
+    sig->s = o->s;
+    sig->s_nom = o->s_nom;
+    sig->lam = o->lam;
+    sig->gamma = o->gamma;
+    sig->k = o->k;
+    sig->u_eq = o->u_eq;
+    sig->u_sw = o->u_sw;
+    sig->v = o->v;
+    sig->integral = o->integral;
+    sig->w_d = o->w_d;
+    sig->u_ff = o->u_ff;
+    sig->nonfinite = o->nonfinite;
 }
 
 static fsmc_status_t fsmc_sim_ctrl_step_(fsmc_sim_ctrl_ *c, fsmc_real_t t, fsmc_real_t z,
                                          fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
-                                         fsmc_real_t zd_ddot, fsmc_smc_out_t *sig)
+                                         fsmc_real_t zd_ddot, fsmc_sim_sig_ *sig)
 {
     fsmc_status_t st;
-    if (c->kind == FSMC_CTRL_SMC) {
-        return fsmc_smc_step(&c->smc, t, z, w, z_d, zd_dot, zd_ddot, sig);
+    fsmc_baseline_out_t bl;
+    sig->v = sig->integral = sig->w_d = sig->u_ff = (fsmc_real_t)NAN;
+    switch (c->kind) {
+    case FSMC_CTRL_SMC: {
+        fsmc_smc_out_t o;
+        st = fsmc_smc_step(&c->smc, t, z, w, z_d, zd_dot, zd_ddot, &o);
+        sig->u = o.u;
+        sig->s = o.s;
+        sig->s_nom = o.s_nom;
+        sig->lam = o.lam;
+        sig->gamma = o.gamma;
+        sig->k = o.k;
+        sig->u_eq = o.u_eq;
+        sig->u_sw = o.u_sw;
+        sig->nonfinite = (st == FSMC_ERR_NONFINITE) ? FSMC_R(1.0) : FSMC_R(0.0);
+        return st;
     }
-    st = fsmc_pid_step(&c->pid, t, z, w, z_d, zd_dot, zd_ddot, &sig->u);
-    sig->s = sig->s_nom = sig->lam = sig->gamma = sig->k = sig->u_eq = sig->u_sw =
-        (fsmc_real_t)NAN;
+    case FSMC_CTRL_PID:
+        st = fsmc_pid_step(&c->pid, t, z, w, z_d, zd_dot, zd_ddot, &sig->u);
+        sig->s = sig->s_nom = sig->lam = sig->gamma = sig->k = sig->u_eq = sig->u_sw =
+            sig->nonfinite = (fsmc_real_t)NAN;
+        return st;
+    case FSMC_CTRL_STSMC:
+        st = fsmc_stsmc_step(&c->stsmc, z, w, z_d, zd_dot, zd_ddot, &bl);
+        break;
+    case FSMC_CTRL_ISMC:
+        st = fsmc_ismc_step(&c->ismc, z, w, z_d, zd_dot, zd_ddot, &bl);
+        break;
+    default:
+        st = fsmc_cascade_step(&c->cascade, z, w, z_d, zd_dot, zd_ddot, &bl);
+        break;
+    }
+    fsmc_sim_sig_from_bl_(sig, &bl);
     return st;
 }
 
 static void fsmc_sim_ctrl_reset_(fsmc_sim_ctrl_ *c)
 {
-    if (c->kind == FSMC_CTRL_SMC) {
+    switch (c->kind) {
+    case FSMC_CTRL_SMC:
         fsmc_smc_reset(&c->smc);
-    } else {
+        break;
+    case FSMC_CTRL_PID:
         fsmc_pid_reset(&c->pid);
+        break;
+    case FSMC_CTRL_STSMC:
+        fsmc_stsmc_reset(&c->stsmc);
+        break;
+    case FSMC_CTRL_ISMC:
+        fsmc_ismc_reset(&c->ismc);
+        break;
+    default:
+        fsmc_cascade_reset(&c->cascade);
+        break;
+    }
+    if (c->has_est) {
+        fsmc_est_reset(&c->est);
     }
 }
 
@@ -74,6 +181,12 @@ int64_t fsmc_sim_noise_needed(const fsmc_sim_cfg_t *cfg, int64_t hold_steps)
     return (cfg->n_steps * (int64_t)cfg->substeps - 1) / hold_steps + 1;
 }
 
+/* sensor decimation, 0 (a zero-initialised run) meaning 1 */
+static int64_t fsmc_sim_dec_(const fsmc_sim_run_t *run)
+{
+    return (run->sensor_decimation > 1) ? run->sensor_decimation : 1;
+}
+
 static fsmc_status_t fsmc_sim_cfg_check_(const fsmc_sim_cfg_t *cfg)
 {
     if (cfg->n_steps < 1 || !isfinite(cfg->dt) || !(cfg->dt > FSMC_R(0.0)) ||
@@ -88,6 +201,7 @@ fsmc_status_t fsmc_sim_run_check(const fsmc_sim_cfg_t *cfg, const fsmc_sim_run_t
     const fsmc_plant_t *p;
     const fsmc_dist_t *d;
     fsmc_actuator_t act;
+    int64_t i;
     if (cfg == 0 || run == 0) {
         return FSMC_ERR_NULL;
     }
@@ -125,7 +239,61 @@ fsmc_status_t fsmc_sim_run_check(const fsmc_sim_cfg_t *cfg, const fsmc_sim_run_t
         (run->noise == 0 || run->n_noise < fsmc_sim_noise_needed(cfg, run->hold_steps))) {
         return FSMC_ERR_CONFIG;
     }
+    /* realism extensions */
+    if (run->sensor_decimation < 0 || !isfinite(run->sensor_bias) || !isfinite(run->sensor_q) ||
+        run->sensor_q < FSMC_R(0.0) || run->n_sensor_noise < 0 ||
+        (run->n_sensor_noise > 0 &&
+         (run->sensor_noise == 0 ||
+          run->n_sensor_noise < (cfg->n_steps - 1) / fsmc_sim_dec_(run) + 1))) {
+        return FSMC_ERR_CONFIG;
+    }
+    if (!isfinite(run->deadband) || run->deadband < FSMC_R(0.0) || run->n_map < 0 ||
+        (run->n_map > 0 && (run->map_x == 0 || run->map_y == 0))) {
+        return FSMC_ERR_CONFIG;
+    }
+    for (i = 0; i < run->n_map; ++i) {
+        if (!isfinite(run->map_x[i]) || !isfinite(run->map_y[i]) ||
+            (i > 0 && !(run->map_x[i] > run->map_x[i - 1]))) {
+            return FSMC_ERR_CONFIG;
+        }
+    }
+    if (run->n_waves < 0 ||
+        (run->n_waves > 0 && (run->wave_amp == 0 || run->wave_omega == 0 || run->wave_k == 0 ||
+                              run->wave_phase == 0))) {
+        return FSMC_ERR_CONFIG;
+    }
+    if (run->n_current < 0 ||
+        (run->n_current > 0 &&
+         (run->current == 0 || run->current_hold < 1 ||
+          run->n_current < fsmc_sim_noise_needed(cfg, run->current_hold)))) {
+        return FSMC_ERR_CONFIG;
+    }
+    if (run->drop_substep >= 0 && (!isfinite(run->drop_mass) || !isfinite(run->drop_force))) {
+        return FSMC_ERR_CONFIG;
+    }
     return FSMC_OK;
+}
+
+/* Values held over integration sub-step j starting at time t and depth z (noise = its sample):
+ * d_held = (noise + F_wave(t, z)) + dB [j >= j_drop], m_off, v_c. */
+static void fsmc_sim_held_(const fsmc_sim_run_t *run, int64_t j, fsmc_real_t t, fsmc_real_t z,
+                           fsmc_real_t noise, fsmc_plant_held_t *held)
+{
+    fsmc_real_t d = noise;
+    held->m_off = FSMC_R(0.0);
+    held->v_c = FSMC_R(0.0);
+    if (run->n_waves > 0) {
+        d = d + fsmc_wave_force(t, z, run->n_waves, run->wave_amp, run->wave_omega, run->wave_k,
+                                run->wave_phase);
+    }
+    if (run->drop_substep >= 0 && j >= run->drop_substep) {
+        d = d + run->drop_force;
+        held->m_off = run->drop_mass;
+    }
+    if (run->n_current > 0) {
+        held->v_c = run->current[j / run->current_hold];
+    }
+    held->d_held = d;
 }
 
 /* Simulate run index r with a fresh copy of the initialised controller template. */
@@ -144,6 +312,8 @@ static void fsmc_sim_one_(const fsmc_sim_ctrl_ *tmpl, fsmc_real_t phi,
     const int32_t lag = (tau > FSMC_R(0.0)) ? 1 : 0;
     const fsmc_real_t *noise = (run->n_noise > 0) ? run->noise : 0;
     const int64_t hold = run->hold_steps;
+    const fsmc_real_t *sensor_noise = (run->n_sensor_noise > 0) ? run->sensor_noise : 0;
+    fsmc_real_t y_meas = FSMC_R(0.0); /* m, held sensor reading */
     const int64_t n_steps = cfg->n_steps;
     const int64_t sub = cfg->substeps;
     int64_t n_valid = n_steps;
@@ -167,15 +337,39 @@ static void fsmc_sim_one_(const fsmc_sim_ctrl_ *tmpl, fsmc_real_t phi,
     for (k = 0; k < n_steps; ++k) {
         const fsmc_real_t t_k = (fsmc_real_t)k * dt; /* s */
         const int64_t j0 = k * sub;                   /* first sub-step of period k */
-        fsmc_real_t z_d, zd_dot, zd_ddot, u_s, u_a, d_k;
-        fsmc_smc_out_t c;
+        fsmc_real_t z_d, zd_dot, zd_ddot, u_s, u_t, u_a, d_k;
+        fsmc_real_t z_in = x[0], w_in = x[1];
+        fsmc_sim_sig_ c;
+        fsmc_est_out_t eo;
+        fsmc_plant_held_t held0;
         int64_t i;
 
-        fsmc_ref_eval(&run->ref, t_k, &z_d, &zd_dot, &zd_ddot);          /* 1. */
-        (void)fsmc_sim_ctrl_step_(&ctrl, t_k, x[0], x[1], z_d, zd_dot, zd_ddot, &c); /* 2-3. */
+        fsmc_ref_eval(&run->ref, t_k, &z_d, &zd_dot, &zd_ddot); /* 1. */
+        if (ctrl.has_est) { /* 2. sensor, 3. estimator (on u_s of period k-1) */
+            const int64_t dec = fsmc_sim_dec_(run);
+            const int32_t fresh = (k % dec == 0) ? 1 : 0;
+            if (fresh) {
+                y_meas = fsmc_sensor_sample(x[0], run->sensor_bias, run->sensor_q,
+                                            sensor_noise ? sensor_noise[k / dec] : FSMC_R(0.0));
+            }
+            (void)fsmc_est_step(&ctrl.est, y_meas, fresh, act.u_prev, &eo);
+            z_in = eo.z_hat;
+            w_in = eo.w_hat;
+        } else {
+            eo.z_hat = eo.w_hat = eo.innovation = eo.nis = eo.x2 = eo.w_std = (fsmc_real_t)NAN;
+        }
+        (void)fsmc_sim_ctrl_step_(&ctrl, t_k, z_in, w_in, z_d, zd_dot, zd_ddot, &c); /* 3. */
         u_s = fsmc_actuator_step(&act, c.u, dt);
-        u_a = lag ? x[2] : u_s;
-        d_k = fsmc_dist_eval(&run->dist, t_k, noise ? noise[j0 / hold] : FSMC_R(0.0));
+        u_t = u_s; /* produced thrust: dead-band, then the map */
+        if (run->deadband > FSMC_R(0.0)) {
+            u_t = fsmc_thrust_deadband(u_t, run->deadband);
+        }
+        if (run->n_map > 0) {
+            u_t = fsmc_thrust_map(u_t, run->n_map, run->map_x, run->map_y);
+        }
+        u_a = lag ? x[2] : u_t;
+        fsmc_sim_held_(run, j0, t_k, x[0], noise ? noise[j0 / hold] : FSMC_R(0.0), &held0);
+        d_k = fsmc_dist_eval(&run->dist, t_k, held0.d_held);
 
         if (keep == 0) { /* 5. log sample k */
             fsmc_real_t v[FSMC_SIM_N_SIGNALS];
@@ -194,6 +388,19 @@ static void fsmc_sim_one_(const fsmc_sim_ctrl_ *tmpl, fsmc_real_t phi,
             v[FSMC_SIG_K] = c.k;
             v[FSMC_SIG_U_EQ] = c.u_eq;
             v[FSMC_SIG_U_SW] = c.u_sw;
+            v[FSMC_SIG_Z_MEAS] = ctrl.has_est ? y_meas : (fsmc_real_t)NAN;
+            v[FSMC_SIG_Z_HAT] = eo.z_hat;
+            v[FSMC_SIG_W_HAT] = eo.w_hat;
+            v[FSMC_SIG_EST_INNOVATION] = eo.innovation;
+            v[FSMC_SIG_EST_NIS] = eo.nis;
+            v[FSMC_SIG_EST_X2] = eo.x2;
+            v[FSMC_SIG_EST_W_STD] = eo.w_std;
+            v[FSMC_SIG_CURRENT] = (run->n_current > 0) ? held0.v_c : (fsmc_real_t)NAN;
+            v[FSMC_SIG_V] = c.v;
+            v[FSMC_SIG_INTEGRAL] = c.integral;
+            v[FSMC_SIG_W_D] = c.w_d;
+            v[FSMC_SIG_U_FF] = c.u_ff;
+            v[FSMC_SIG_NONFINITE] = c.nonfinite;
             for (sig = 0; sig < FSMC_SIM_N_SIGNALS; ++sig) {
                 if (row[sig] != 0) {
                     row[sig][o] = v[sig];
@@ -209,8 +416,14 @@ static void fsmc_sim_one_(const fsmc_sim_ctrl_ *tmpl, fsmc_real_t phi,
 
         for (i = 0; i < sub; ++i) { /* 4. ZOH over the period, RK4 sub-steps */
             const fsmc_real_t t = t_k + (fsmc_real_t)i * h;
-            const fsmc_real_t nz = noise ? noise[(j0 + i) / hold] : FSMC_R(0.0);
-            fsmc_plant_rk4(&run->plant, &run->dist, tau, t, h, u_s, nz, x);
+            fsmc_plant_held_t hi;
+            if (i == 0) {
+                hi = held0;
+            } else {
+                fsmc_sim_held_(run, j0 + i, t, x[0],
+                               noise ? noise[(j0 + i) / hold] : FSMC_R(0.0), &hi);
+            }
+            fsmc_plant_rk4_ex(&run->plant, &run->dist, tau, t, h, u_t, &hi, x);
         }
 
         /* 6. divergence check after the integration of period k (z and w, as the reference) */
@@ -306,11 +519,27 @@ fsmc_status_t fsmc_fis_eval_many(const fsmc_fis_t *fis, int64_t n, const fsmc_re
     return FSMC_OK;
 }
 
+static fsmc_real_t fsmc_sim_replay_dt_(const fsmc_sim_ctrl_cfg_t *ctrl)
+{
+    switch (ctrl->kind) {
+    case FSMC_CTRL_PID:
+        return ctrl->pid.dt;
+    case FSMC_CTRL_STSMC:
+        return ctrl->stsmc.dt;
+    case FSMC_CTRL_ISMC:
+        return ctrl->ismc.dt;
+    case FSMC_CTRL_CASCADE:
+        return ctrl->cascade.dt;
+    default:
+        return FSMC_R(1.0);
+    }
+}
+
 fsmc_status_t fsmc_sim_ctrl_replay(const fsmc_sim_ctrl_cfg_t *ctrl, int64_t n,
                                    const fsmc_real_t *in, fsmc_real_t *out,
                                    int32_t *step_status)
 {
-    fsmc_sim_ctrl_ c = {0};
+    fsmc_sim_ctrl_ c;
     fsmc_real_t phi;
     int64_t i;
     if (ctrl == 0 || ((in == 0 || out == 0) && n > 0)) {
@@ -320,15 +549,16 @@ fsmc_status_t fsmc_sim_ctrl_replay(const fsmc_sim_ctrl_cfg_t *ctrl, int64_t n,
         return FSMC_ERR_SIZE;
     }
     /* PID integrates with ctrl->pid.dt as given (the batch replaces it by the sim dt) */
-    if (fsmc_sim_ctrl_init_(&c, ctrl,
-                            (ctrl->kind == FSMC_CTRL_PID) ? ctrl->pid.dt : FSMC_R(1.0),
-                            &phi) != FSMC_OK) {
+    /* PID and the baselines integrate with their own cfg dt; the estimator is not used */
+    fsmc_sim_ctrl_cfg_t cc = *ctrl;
+    cc.est.kind = FSMC_EST_NONE;
+    if (fsmc_sim_ctrl_init_(&c, &cc, fsmc_sim_replay_dt_(ctrl), &phi) != FSMC_OK) {
         return FSMC_ERR_CONFIG;
     }
     for (i = 0; i < n; ++i) {
         const fsmc_real_t *a = in + i * 6;
         fsmc_real_t *b = out + i * FSMC_REPLAY_N_COLS;
-        fsmc_smc_out_t s;
+        fsmc_sim_sig_ s;
         const fsmc_status_t st = fsmc_sim_ctrl_step_(&c, a[0], a[1], a[2], a[3], a[4], a[5], &s);
         b[FSMC_REPLAY_U] = s.u;
         b[FSMC_REPLAY_S] = s.s;
@@ -364,4 +594,8 @@ void fsmc_sim_abi(fsmc_sim_abi_t *abi)
     abi->sizeof_run = (int32_t)sizeof(fsmc_sim_run_t);
     abi->sizeof_out = (int32_t)sizeof(fsmc_sim_out_t);
     abi->sizeof_metrics = (int32_t)sizeof(fsmc_sim_metrics_t);
+    abi->sizeof_est_cfg = (int32_t)sizeof(fsmc_est_cfg_t);
+    abi->sizeof_stsmc_cfg = (int32_t)sizeof(fsmc_stsmc_cfg_t);
+    abi->sizeof_ismc_cfg = (int32_t)sizeof(fsmc_ismc_cfg_t);
+    abi->sizeof_cascade_cfg = (int32_t)sizeof(fsmc_cascade_cfg_t);
 }

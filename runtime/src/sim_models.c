@@ -125,15 +125,16 @@ fsmc_real_t fsmc_dist_eval(const fsmc_dist_t *dist, fsmc_real_t t, fsmc_real_t n
 
 /* ---------------------------------------------------------------- plant and RK4 */
 
-void fsmc_plant_deriv(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
-                      fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u_s, fsmc_real_t noise,
-                      fsmc_real_t dx[3])
+void fsmc_plant_deriv_ex(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                         fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u,
+                         const fsmc_plant_held_t *held, fsmc_real_t dx[3])
 {
     fsmc_real_t m = plant->mass;    /* kg */
     fsmc_real_t c = plant->damping; /* kg/m */
     const fsmc_real_t w = x[1];     /* m/s */
-    const fsmc_real_t d = fsmc_dist_eval(dist, t, noise);
-    const fsmc_real_t force = (tau > FSMC_R(0.0)) ? x[2] : u_s; /* N */
+    const fsmc_real_t wr = w - held->v_c; /* m/s, relative to the water (exact when v_c = 0) */
+    const fsmc_real_t d = fsmc_dist_eval(dist, t, held->d_held);
+    const fsmc_real_t force = (tau > FSMC_R(0.0)) ? x[2] : u; /* N */
     if (plant->mass_amp != FSMC_R(0.0)) {
         m = m * (FSMC_R(1.0) +
                  plant->mass_amp * FSMC_SIN(FSMC_TWO_PI * t / plant->mass_period));
@@ -142,15 +143,27 @@ void fsmc_plant_deriv(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_r
         c = c * (FSMC_R(1.0) +
                  plant->damping_amp * FSMC_SIN(FSMC_TWO_PI * t / plant->damping_period));
     }
+    m = m + held->m_off; /* exact when m_off = 0 */
     dx[0] = w;
-    dx[1] = (force - c * w * FSMC_FABS(w) - d) / m; /* m/s^2, Eq. (11) */
+    dx[1] = (force - c * wr * FSMC_FABS(wr) - d) / m; /* m/s^2, Eq. (11) */
     /* N/s, actuator lag; multiplied by 1/tau like the Python reference (not divided by tau) */
-    dx[2] = (tau > FSMC_R(0.0)) ? (u_s - x[2]) * (FSMC_R(1.0) / tau) : FSMC_R(0.0);
+    dx[2] = (tau > FSMC_R(0.0)) ? (u - x[2]) * (FSMC_R(1.0) / tau) : FSMC_R(0.0);
 }
 
-void fsmc_plant_rk4(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
-                    fsmc_real_t t, fsmc_real_t h, fsmc_real_t u_s, fsmc_real_t noise,
-                    fsmc_real_t x[3])
+void fsmc_plant_deriv(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                      fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u_s, fsmc_real_t noise,
+                      fsmc_real_t dx[3])
+{
+    fsmc_plant_held_t held;
+    held.d_held = noise;
+    held.m_off = FSMC_R(0.0);
+    held.v_c = FSMC_R(0.0);
+    fsmc_plant_deriv_ex(plant, dist, tau, t, x, u_s, &held, dx);
+}
+
+void fsmc_plant_rk4_ex(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                       fsmc_real_t t, fsmc_real_t h, fsmc_real_t u,
+                       const fsmc_plant_held_t *held, fsmc_real_t x[3])
 {
     const fsmc_real_t h2 = h / FSMC_R(2.0);
     const fsmc_real_t h6 = h / FSMC_R(6.0);
@@ -161,20 +174,114 @@ void fsmc_plant_rk4(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_rea
     int i;
 
     xs[2] = x[2];
-    fsmc_plant_deriv(plant, dist, tau, t, x, u_s, noise, k1);
+    fsmc_plant_deriv_ex(plant, dist, tau, t, x, u, held, k1);
     for (i = 0; i < n; ++i) {
         xs[i] = x[i] + h2 * k1[i];
     }
-    fsmc_plant_deriv(plant, dist, tau, t2, xs, u_s, noise, k2);
+    fsmc_plant_deriv_ex(plant, dist, tau, t2, xs, u, held, k2);
     for (i = 0; i < n; ++i) {
         xs[i] = x[i] + h2 * k2[i];
     }
-    fsmc_plant_deriv(plant, dist, tau, t2, xs, u_s, noise, k3);
+    fsmc_plant_deriv_ex(plant, dist, tau, t2, xs, u, held, k3);
     for (i = 0; i < n; ++i) {
         xs[i] = x[i] + h * k3[i];
     }
-    fsmc_plant_deriv(plant, dist, tau, t4, xs, u_s, noise, k4);
+    fsmc_plant_deriv_ex(plant, dist, tau, t4, xs, u, held, k4);
     for (i = 0; i < n; ++i) {
         x[i] = x[i] + h6 * (k1[i] + FSMC_R(2.0) * k2[i] + FSMC_R(2.0) * k3[i] + k4[i]);
     }
+}
+
+void fsmc_plant_rk4(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                    fsmc_real_t t, fsmc_real_t h, fsmc_real_t u_s, fsmc_real_t noise,
+                    fsmc_real_t x[3])
+{
+    fsmc_plant_held_t held;
+    held.d_held = noise;
+    held.m_off = FSMC_R(0.0);
+    held.v_c = FSMC_R(0.0);
+    fsmc_plant_rk4_ex(plant, dist, tau, t, h, u_s, &held, x);
+}
+
+/* ---------------------------------------------------------------- realism host models */
+
+#ifdef FSMC_USE_FLOAT
+#define FSMC_FLOOR_ floorf
+#else
+#define FSMC_FLOOR_ floor
+#endif
+
+fsmc_real_t fsmc_sensor_sample(fsmc_real_t z, fsmc_real_t bias, fsmc_real_t q,
+                               fsmc_real_t noise)
+{
+    const fsmc_real_t x = z + bias + noise; /* (z + bias) + noise */
+    if (q > FSMC_R(0.0)) {
+        return q * FSMC_FLOOR_(x / q + FSMC_R(0.5));
+    }
+    return x;
+}
+
+fsmc_real_t fsmc_thrust_deadband(fsmc_real_t u, fsmc_real_t delta)
+{
+    fsmc_real_t mag, sg;
+    if (!(delta > FSMC_R(0.0))) {
+        return u;
+    }
+    mag = FSMC_FABS(u) - delta;
+    mag = (mag < FSMC_R(0.0)) ? FSMC_R(0.0) : mag; /* max(|u| - delta, 0) */
+    sg = (u > FSMC_R(0.0)) ? FSMC_R(1.0) : ((u < FSMC_R(0.0)) ? FSMC_R(-1.0) : FSMC_R(0.0));
+    if (fsmc_isnan_(u)) {
+        return u;
+    }
+    return sg * mag;
+}
+
+fsmc_real_t fsmc_thrust_map(fsmc_real_t u, int64_t n, const fsmc_real_t *x, const fsmc_real_t *y)
+{
+    int64_t lo, hi;
+    fsmc_real_t slope, r;
+    if (n < 1 || x == 0 || y == 0 || fsmc_isnan_(u)) {
+        return u;
+    }
+    if (u < x[0]) {
+        return y[0];
+    }
+    if (u >= x[n - 1]) {
+        return y[n - 1];
+    }
+    lo = 0; /* x[lo] <= u < x[hi] */
+    hi = n - 1;
+    while (hi - lo > 1) {
+        const int64_t mid = lo + (hi - lo) / 2;
+        if (x[mid] <= u) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    if (u == x[lo]) {
+        return y[lo];
+    }
+    slope = (y[lo + 1] - y[lo]) / (x[lo + 1] - x[lo]);
+    r = slope * (u - x[lo]) + y[lo];
+    if (fsmc_isnan_(r)) { /* numpy.interp's fallbacks for infinite slopes */
+        r = slope * (u - x[lo + 1]) + y[lo + 1];
+        if (fsmc_isnan_(r) && y[lo] == y[lo + 1]) {
+            r = y[lo];
+        }
+    }
+    return r;
+}
+
+fsmc_real_t fsmc_wave_force(fsmc_real_t t, fsmc_real_t z, int64_t n, const fsmc_real_t *amp,
+                            const fsmc_real_t *omega, const fsmc_real_t *k,
+                            const fsmc_real_t *phase)
+{
+    const fsmc_real_t zz = (z < FSMC_R(0.0)) ? FSMC_R(0.0) : z; /* max(z, 0) */
+    fsmc_real_t f = FSMC_R(0.0);
+    int64_t i;
+    for (i = 0; i < n; ++i) {
+        f = f + amp[i] * FSMC_EXP(-k[i] * zz) * FSMC_COS(omega[i] * t + phase[i]);
+    }
+    return f;
 }

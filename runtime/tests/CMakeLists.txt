@@ -1,5 +1,5 @@
 # C tests of the fsmc runtime: plain programs, each printing "<name>: <p> passed, <f> failed".
-foreach(name fis smc sim batch)
+foreach(name fis smc sim batch realism vectors)
   add_executable(fsmc_test_${name} test_${name}.c)
   target_link_libraries(fsmc_test_${name} PRIVATE fsmc_sim)
   fsmc_configure_target(fsmc_test_${name})

@@ -20,9 +20,13 @@ element per run, nested like ``fsmc_sim_run_t``::
     actuator (rate_max, thrust_max, tau)
     dist     (bias, amplitude, period, phase)
     ref      (kind, z_start, z_final, t_step, tau, offset, amplitude, period, phase)
-    z0, w0, depth_limit, hold_steps, n_noise, noise
+    z0, w0, depth_limit, hold_steps, n_noise, noise,
+    sensor_decimation, sensor_bias, sensor_q, n_sensor_noise, sensor_noise,
+    deadband, n_map, map_x, map_y, n_waves, wave_amp, wave_omega, wave_k, wave_phase,
+    current_hold, n_current, current, drop_substep, drop_mass, drop_force
 
-(``n_noise`` and ``noise`` are filled by :func:`run_batch` from its ``noise`` argument).
+(the counts and pointers are filled by :func:`run_batch` from its ``noise`` and ``realism``
+arguments; the estimator is a batch-level argument of :func:`run_batch`).
 Results are returned as ``(n_runs, n_out)`` float arrays per signal (:data:`SIGNALS`), a
 ``metrics`` structured array of :func:`metrics_dtype`, ``status`` (0 ok, 1 diverged) and
 ``n_valid``.
@@ -91,7 +95,7 @@ __all__ = [
     "run_dtype",
 ]
 
-ABI_VERSION = 1
+ABI_VERSION = 2
 """``FSMC_SIM_ABI_VERSION`` of the C headers this wrapper mirrors."""
 
 MAX_INPUTS = 4  # FSMC_FIS_MAX_INPUTS
@@ -114,8 +118,23 @@ SIGNALS: tuple[str, ...] = (
     "k",
     "u_eq",
     "u_sw",
+    "z_meas",
+    "z_hat",
+    "w_hat",
+    "est_innovation",
+    "est_nis",
+    "est_x2",
+    "est_w_std",
+    "current",
+    "v",
+    "integral",
+    "w_d",
+    "u_ff",
+    "nonfinite",
 )
-"""Logged signals in the order of ``fsmc_signal_t`` (units: m, m/s, N, 1/s)."""
+"""Logged signals in the order of ``fsmc_signal_t`` (units: m, m/s, N, 1/s). The estimator
+signals (``z_meas`` .. ``est_w_std``) are NaN unless the batch has an estimator, ``current`` is NaN
+for runs without one, and the controller signals are NaN where the kind has no such signal."""
 
 METRIC_NAMES: tuple[str, ...] = (
     "t_reach",
@@ -143,7 +162,29 @@ _GATING = {"current": 0, "initial": 1, "always": 2}
 _CONJUNCTION = {"min": 0, "product": 1}
 _DEFUZZIFIER = {"weighted_average": 0, "max_aggregation": 1}
 _REF_KIND = {"step": 0, "smooth_step": 1, "sine": 2}
-_CTRL_KIND = {"smc": 0, "pid": 1}
+_CTRL_KIND = {"smc": 0, "pid": 1, "super_twisting": 2, "integral_smc": 3, "cascaded": 4}
+_EST_KIND = {"none": 0, "difference": 1, "levant": 2, "kalman": 3, "model": 4}
+_ISMC_INIT = {"zero_surface": 0, "zero": 1}
+_EST_KEYS = frozenset(
+    {
+        "kind",
+        "lipschitz",
+        "lambda0",
+        "lambda1",
+        "jerk_psd",
+        "accel_psd",
+        "bias_psd",
+        "noise_std",
+        "init_std_w",
+        "init_std_x2",
+        "m_hat",
+        "c_hat",
+        "d_hat",
+    }
+)
+_REALISM_KEYS = frozenset(
+    {"sensor_noise", "map_x", "map_y", "wave_amp", "wave_omega", "wave_k", "wave_phase", "current"}
+)
 _CTRL_KEYS = frozenset(
     {
         "kind",
@@ -163,6 +204,15 @@ _CTRL_KEYS = frozenset(
         "ki",
         "kd",
         "u_limit",
+        "lam",
+        "k1",
+        "k2",
+        "initial",
+        "kp_depth",
+        "kp_rate",
+        "ki_rate",
+        "rate_max",
+        "feedforward",
     }
 )
 
@@ -238,9 +288,68 @@ class _Types:
         self.pid_cfg = _struct(
             "fsmc_pid_cfg_t", [("kp", r), ("ki", r), ("kd", r), ("u_limit", r), ("dt", r)]
         )
+        self.stsmc_cfg = _struct(
+            "fsmc_stsmc_cfg_t",
+            [(n, r) for n in ("sigma", "lam", "k1", "k2", "m_hat", "c_hat", "d_hat", "dt")],
+        )
+        self.ismc_cfg = _struct(
+            "fsmc_ismc_cfg_t",
+            [(n, r) for n in ("sigma", "lam", "k", "phi", "m_hat", "c_hat", "d_hat", "dt")]
+            + [("switching", i32), ("initial", i32)],
+        )
+        self.cascade_cfg = _struct(
+            "fsmc_cascade_cfg_t",
+            [
+                (n, r)
+                for n in (
+                    "kp_depth",
+                    "kp_rate",
+                    "ki_rate",
+                    "rate_max",
+                    "u_limit",
+                    "lam",
+                    "m_hat",
+                    "c_hat",
+                    "d_hat",
+                    "dt",
+                )
+            ]
+            + [("feedforward", i32)],
+        )
+        self.est_cfg = _struct(
+            "fsmc_est_cfg_t",
+            [("kind", i32)]
+            + [
+                (n, r)
+                for n in (
+                    "dt",
+                    "lipschitz",
+                    "lambda0",
+                    "lambda1",
+                    "jerk_psd",
+                    "accel_psd",
+                    "bias_psd",
+                    "noise_std",
+                    "init_std_w",
+                    "init_std_x2",
+                    "m_hat",
+                    "c_hat",
+                    "d_hat",
+                )
+            ],
+        )
         self.ctrl_cfg = _struct(
             "fsmc_sim_ctrl_cfg_t",
-            [("kind", i32), ("smc", self.smc_cfg), ("pid", self.pid_cfg)],
+            [
+                ("kind", i32),
+                ("smc", self.smc_cfg),
+                ("pid", self.pid_cfg),
+                ("stsmc", self.stsmc_cfg),
+                ("ismc", self.ismc_cfg),
+                ("cascade", self.cascade_cfg),
+                ("phi", r),
+                ("est", self.est_cfg),
+            ],
         )
         self.sim_cfg = _struct(
             "fsmc_sim_cfg_t",
@@ -290,6 +399,26 @@ class _Types:
                 ("hold_steps", i64),
                 ("n_noise", i64),
                 ("noise", ctypes.c_void_p),
+                ("sensor_decimation", i64),
+                ("sensor_bias", r),
+                ("sensor_q", r),
+                ("n_sensor_noise", i64),
+                ("sensor_noise", ctypes.c_void_p),
+                ("deadband", r),
+                ("n_map", i64),
+                ("map_x", ctypes.c_void_p),
+                ("map_y", ctypes.c_void_p),
+                ("n_waves", i64),
+                ("wave_amp", ctypes.c_void_p),
+                ("wave_omega", ctypes.c_void_p),
+                ("wave_k", ctypes.c_void_p),
+                ("wave_phase", ctypes.c_void_p),
+                ("current_hold", i64),
+                ("n_current", i64),
+                ("current", ctypes.c_void_p),
+                ("drop_substep", i64),
+                ("drop_mass", r),
+                ("drop_force", r),
             ],
         )
         self.metrics = _struct(
@@ -323,6 +452,10 @@ class _Types:
                     "sizeof_run",
                     "sizeof_out",
                     "sizeof_metrics",
+                    "sizeof_est_cfg",
+                    "sizeof_stsmc_cfg",
+                    "sizeof_ismc_cfg",
+                    "sizeof_cascade_cfg",
                 )
             ],
         )
@@ -386,7 +519,9 @@ def make_runs(n_runs: int, real_size: int = 8) -> np.ndarray[Any, np.dtype[np.vo
 
     Defaults: no actuator limits (``+inf``) and no lag, no disturbance, a step reference at
     ``t = 0`` from 0 m (``ref.z_final`` NaN: must be set), initial state at rest at 0 m,
-    ``depth_limit = +inf``, ``hold_steps = 1``. ``plant.mass`` and ``plant.damping`` are NaN.
+    ``depth_limit = +inf``, ``hold_steps = 1``; every realism extension off (an exact sensor at
+    the control rate, no dead-band, map, waves, current or payload drop: ``drop_substep = -1``).
+    ``plant.mass`` and ``plant.damping`` are NaN.
     """
     runs = np.zeros(n_runs, dtype=run_dtype(real_size))
     nan = np.nan
@@ -403,6 +538,9 @@ def make_runs(n_runs: int, real_size: int = 8) -> np.ndarray[Any, np.dtype[np.vo
     runs["ref"]["period"] = 1.0
     runs["depth_limit"] = np.inf
     runs["hold_steps"] = 1
+    runs["sensor_decimation"] = 1
+    runs["current_hold"] = 1
+    runs["drop_substep"] = -1
     return runs
 
 
@@ -449,6 +587,10 @@ class CLib:
             "sizeof_run": ctypes.sizeof(t.run),
             "sizeof_out": ctypes.sizeof(t.out),
             "sizeof_metrics": ctypes.sizeof(t.metrics),
+            "sizeof_est_cfg": ctypes.sizeof(t.est_cfg),
+            "sizeof_stsmc_cfg": ctypes.sizeof(t.stsmc_cfg),
+            "sizeof_ismc_cfg": ctypes.sizeof(t.ismc_cfg),
+            "sizeof_cascade_cfg": ctypes.sizeof(t.cascade_cfg),
         }
         for key, value in expected.items():
             got = int(getattr(probe, key))
@@ -710,14 +852,79 @@ class _Controller:
                 if value is not None:
                     self.fis[name] = _fis_struct(lib, value, f"controller.{name}")
                     setattr(smc, name, ctypes.cast(ctypes.byref(self.fis[name]), t.fis_p))
-        else:
+        elif c.kind == _CTRL_KIND["pid"]:
             pid = c.pid
             pid.kp = _number(cfg, "kp")
             pid.ki = _number(cfg, "ki", 0.0)
             pid.kd = _number(cfg, "kd", 0.0)
             pid.u_limit = _number(cfg, "u_limit", float("inf"))
             pid.dt = dt
+        elif c.kind == _CTRL_KIND["super_twisting"]:
+            st = c.stsmc
+            st.sigma = _number(cfg, "sigma", 1.0)
+            st.lam = _number(cfg, "lam")
+            st.k1 = _number(cfg, "k1")
+            st.k2 = _number(cfg, "k2")
+            st.m_hat = _number(cfg, "m_hat")
+            st.c_hat = _number(cfg, "c_hat")
+            st.d_hat = _number(cfg, "d_hat", 0.0)
+            st.dt = dt
+        elif c.kind == _CTRL_KIND["integral_smc"]:
+            im = c.ismc
+            im.sigma = _number(cfg, "sigma", 1.0)
+            im.lam = _number(cfg, "lam")
+            im.k = _number(cfg, "k0")
+            im.phi = _number(cfg, "phi")
+            im.m_hat = _number(cfg, "m_hat")
+            im.c_hat = _number(cfg, "c_hat")
+            im.d_hat = _number(cfg, "d_hat", 0.0)
+            im.dt = dt
+            im.switching = _code(cfg.get("switching", "sat"), _SWITCHING, "controller.switching")
+            im.initial = _code(cfg.get("initial", "zero_surface"), _ISMC_INIT, "controller.initial")
+        else:
+            cs = c.cascade
+            cs.kp_depth = _number(cfg, "kp_depth")
+            cs.kp_rate = _number(cfg, "kp_rate")
+            cs.ki_rate = _number(cfg, "ki_rate", 0.0)
+            cs.rate_max = _number(cfg, "rate_max")
+            cs.u_limit = _number(cfg, "u_limit", float("inf"))
+            cs.lam = _number(cfg, "lam")
+            cs.m_hat = _number(cfg, "m_hat", 0.0)
+            cs.c_hat = _number(cfg, "c_hat", 0.0)
+            cs.d_hat = _number(cfg, "d_hat", 0.0)
+            cs.dt = dt
+            cs.feedforward = int(bool(cfg.get("feedforward", True)))
+        phi = cfg.get("phi")
+        c.phi = float(phi) if isinstance(phi, (int, float)) else float("nan")
         self.cfg = c
+
+    def set_estimator(self, est: Mapping[str, object] | None, dt: float) -> None:
+        """Fill the batch's ``fsmc_est_cfg_t`` (``None`` or kind ``"none"``: no estimator)."""
+        e = self.cfg.est
+        if est is None:
+            e.kind = 0
+            return
+        unknown = set(est) - _EST_KEYS
+        if unknown:
+            raise ValueError(f"estimator: unknown keys {sorted(unknown)}")
+        e.kind = _code(est.get("kind", "none"), _EST_KIND, "estimator.kind")
+        e.dt = dt
+        for name in (
+            "lipschitz",
+            "lambda0",
+            "lambda1",
+            "jerk_psd",
+            "accel_psd",
+            "bias_psd",
+            "noise_std",
+            "init_std_w",
+            "init_std_x2",
+            "m_hat",
+            "c_hat",
+            "d_hat",
+        ):
+            value = est.get(name, 0.0)
+            setattr(e, name, float(value) if isinstance(value, (int, float)) else 0.0)
 
 
 def _as_real(a: npt.ArrayLike, dtype: np.dtype[Any]) -> FloatArray:
@@ -740,6 +947,8 @@ def run_batch(
     signals: Sequence[str] | None = None,
     n_threads: int = 1,
     lib: CLib | None = None,
+    estimator: Mapping[str, object] | None = None,
+    realism: Sequence[Mapping[str, npt.ArrayLike] | None] | None = None,
 ) -> dict[str, np.ndarray[Any, np.dtype[Any]]]:
     """Simulate ``len(runs)`` independent closed loops with one controller, in C.
 
@@ -767,6 +976,18 @@ def run_batch(
         Subset of :data:`SIGNALS` to keep in the traces (default: all).
     n_threads
         Split the runs into this many contiguous chunks simulated concurrently.
+    estimator
+        The batch's estimator (``fsmc_est_cfg_t``): ``kind`` (``"none"`` default, ``"difference"``,
+        ``"levant"``, ``"kalman"``, ``"model"``), ``lipschitz``, ``lambda0``, ``lambda1``,
+        ``jerk_psd``, ``accel_psd``, ``bias_psd``, ``noise_std`` (sqrt R, m), ``init_std_w``,
+        ``init_std_x2``, ``m_hat``, ``c_hat``, ``d_hat``. With an estimator every run's sensor
+        (``sensor_decimation``, ``sensor_bias``, ``sensor_q`` and ``sensor_noise``) feeds it.
+    realism
+        Per run (or None) a mapping of the pre-computed arrays of the realism extensions:
+        ``sensor_noise`` (m, one per sample), ``map_x``/``map_y`` (thrust map breakpoints, N),
+        ``wave_amp``/``wave_omega``/``wave_k``/``wave_phase`` (wave components), ``current``
+        (m/s, one per ``current_hold`` sub-steps). The matching counts and pointers of ``runs``
+        are set from them.
 
     Returns
     -------
@@ -798,13 +1019,45 @@ def run_batch(
         keep = ()
 
     ctrl = _Controller(lib, controller, float(dt))
+    ctrl.set_estimator(estimator, float(dt))
     sim = t.sim_cfg(n_steps=n_steps, dt=float(dt), substeps=substeps, decimate=decimate)
 
     c_runs = np.zeros(n_runs, dtype=t.run_dtype)
+    pointers = {"noise", "n_noise", "n_sensor_noise", "n_map", "n_waves", "n_current"}
+    pointers |= _REALISM_KEYS
     for name in t.run_dtype.names or ():
-        if name not in ("noise", "n_noise"):
+        if name not in pointers:
             c_runs[name] = runs[name]
     held: list[FloatArray] = []
+    if realism is not None:
+        if len(realism) != n_runs:
+            raise ValueError(f"realism: {len(realism)} entries for {n_runs} runs")
+        for r, parts in enumerate(realism):
+            if not parts:
+                continue
+            unknown_parts = set(parts) - _REALISM_KEYS
+            if unknown_parts:
+                raise ValueError(f"realism[{r}]: unknown keys {sorted(unknown_parts)}")
+            sizes: dict[str, int] = {}
+            for key, values in parts.items():
+                a = _as_real(values, real).reshape(-1)
+                held.append(a)
+                c_runs[key][r] = a.ctypes.data if a.shape[0] > 0 else 0
+                sizes[key] = int(a.shape[0])
+            for count, keys in (
+                ("n_sensor_noise", ("sensor_noise",)),
+                ("n_map", ("map_x", "map_y")),
+                ("n_waves", ("wave_amp", "wave_omega", "wave_k", "wave_phase")),
+                ("n_current", ("current",)),
+            ):
+                lens = {sizes[k] for k in keys if k in sizes}
+                if not lens:
+                    continue
+                if len(lens) != 1 or len([k for k in keys if k in sizes]) != len(keys):
+                    raise ValueError(
+                        f"realism[{r}]: {', '.join(keys)} must be given together with equal lengths"
+                    )
+                c_runs[count][r] = lens.pop()
     if noise is not None:
         if len(noise) != n_runs:
             raise ValueError(f"noise: {len(noise)} arrays for {n_runs} runs")
@@ -871,9 +1124,9 @@ def run_batch(
                 raise ValueError(
                     f"runs {invalid} rejected by fsmc_sim_run_check: check plant.mass > 0, "
                     "plant.damping >= 0, the reference fields, actuator limits >= 0, "
-                    "hold_steps >= 1 and the noise lengths"
+                    "hold_steps >= 1, the noise lengths and the realism arrays"
                 )
-            raise ValueError("controller rejected by the C runtime (fsmc_smc_init/pid_init)")
+            raise ValueError("controller or estimator rejected by the C runtime (fsmc_*_init)")
         if code != _FSMC_OK:
             raise RuntimeError(f"fsmc_sim_batch failed: {_STATUS_TEXT.get(code, code)}")
     result["t"] = np.arange(0, n_steps, decimate, dtype=np.int64).astype(real) * real.type(dt)

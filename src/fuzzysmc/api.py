@@ -32,9 +32,9 @@ def resolve_backend(scenario: Scenario, backend: BackendChoice | None = None) ->
 
     if choice == "c":
         cbackend.require()
-        reasons = cbackend.unsupported(scenario.controller, [_run_spec(scenario)])
-        if scenario.estimator.kind != "none":
-            reasons.append(f"estimator.kind = {scenario.estimator.kind!r}")
+        reasons = cbackend.unsupported(
+            scenario.controller, [_run_spec(scenario)], scenario.estimator
+        )
         if reasons:
             raise cbackend.CBackendUnavailable(
                 "the C runtime does not implement " + ", ".join(reasons) + "; use backend='python'"
@@ -62,10 +62,10 @@ def _run_spec(sc: Scenario) -> RunSpec:
 
 
 def _c_supports(sc: Scenario) -> bool:
-    """Whether the C runtime implements every feature of ``sc`` (estimators are python-only)."""
+    """Whether the C runtime implements every feature of ``sc``."""
     from fuzzysmc import cbackend
 
-    return sc.estimator.kind == "none" and not cbackend.unsupported(sc.controller, [_run_spec(sc)])
+    return not cbackend.unsupported(sc.controller, [_run_spec(sc)], sc.estimator)
 
 
 def _group_key(sc: Scenario) -> tuple[object, ...]:
@@ -104,7 +104,7 @@ def simulate_many(
         if chosen == "c":
             from fuzzysmc import cbackend
 
-            results = cbackend.simulate_runs(first.controller, specs, timing)
+            results = cbackend.simulate_runs(first.controller, specs, timing, first.estimator)
         else:
             ctrl = controller or build_controller(first.controller, timing.dt)
             est = build_estimator(

@@ -1,7 +1,11 @@
 """``backend="c"``: run scenarios on the compiled C99 runtime (``runtime/``) through ctypes.
 
 The C runtime implements the closed-loop contract of ``docs/architecture.md`` for the built-in
-controllers (SMC, fuzzy-tuned SMC, PID) and plant. This module maps validated specs to the runtime's
+controllers (SMC, fuzzy-tuned SMC, PID, the super-twisting, integral-SMC and cascaded baselines),
+the estimators, and the plant with every realism extension (sensor, thruster dead-band and map,
+waves, current, payload drop). Everything random, and the wave components, are computed here in
+Python exactly as the python backend computes them (:mod:`fuzzysmc.realism`) and handed to C as
+arrays. This module maps validated specs to the runtime's
 flat structs (:mod:`fuzzysmc._cbackend`), calls its batch entry point once per group of runs (no Python
 call per step; the GIL is released while C runs) and turns the outputs back into :class:`Result` or
 :class:`Metrics` objects. Features the runtime does not implement are reported by :func:`unsupported`;
@@ -19,14 +23,22 @@ from typing import Any
 import numpy as np
 
 from fuzzysmc import _cbackend as cb
-from fuzzysmc.build import build_fis
+from fuzzysmc.build import build_fis, resolved_noise_std
+from fuzzysmc.control.baselines import IntegralInit
 from fuzzysmc.metrics import Metrics
 from fuzzysmc.plants.actuator import Actuator
 from fuzzysmc.plants.depth import DepthPlant
 from fuzzysmc.plants.disturbance import Disturbance
+from fuzzysmc.realism import IDEAL_SENSOR, substep_hold
 from fuzzysmc.result import Result
-from fuzzysmc.scenario import ControllerSpec
-from fuzzysmc.simulate import RunSpec, Timing, hold_steps, noise_length
+from fuzzysmc.scenario import CascadedSpec, ControllerSpec, EstimatorSpec, SuperTwistingSpec
+from fuzzysmc.simulate import (
+    ESTIMATION_TRACE_NAMES,
+    RunSpec,
+    Timing,
+    hold_steps,
+    noise_length,
+)
 
 __all__ = [
     "CBackendUnavailable",
@@ -52,11 +64,16 @@ _SUPPORTED: dict[type, frozenset[str]] = {
             "z0",
             "w0",
             "depth_limit",
+            "payload_drop",
         }
     ),
-    Actuator: frozenset({"thrust_max", "rate_max", "tau"}),
-    Disturbance: frozenset({"sigma", "hold", "bias", "amplitude", "period", "phase", "bound"}),
+    Actuator: frozenset({"thrust_max", "rate_max", "tau", "deadband", "thrust_map"}),
+    Disturbance: frozenset(
+        {"sigma", "hold", "bias", "amplitude", "period", "phase", "bound", "waves", "current"}
+    ),
 }
+_C_KINDS = ("smc", "fsmc", "pid", "super_twisting", "integral_smc", "cascaded")
+_EST_KINDS = ("none", "difference", "levant", "kalman", "model")
 _REF_KINDS = {"step": 0, "smooth_step": 1, "sine": 2}
 _TRACE_MAP = {  # Result trace name -> C signal name
     "z": "z",
@@ -69,6 +86,33 @@ _TRACE_MAP = {  # Result trace name -> C signal name
     "d": "d",
 }
 _SIGNAL_NAMES = ("s", "s_nom", "lam", "gamma", "k", "u_eq", "u_sw")
+# Controller signals of each kind, as the python controllers log them (C signal names).
+_KIND_SIGNALS: dict[str, tuple[str, ...]] = {
+    "smc": (*_SIGNAL_NAMES, "nonfinite"),
+    "fsmc": (*_SIGNAL_NAMES, "nonfinite"),
+    "pid": (),
+    "super_twisting": (*_SIGNAL_NAMES, "v", "nonfinite"),
+    "integral_smc": (*_SIGNAL_NAMES, "integral", "nonfinite"),
+    "cascaded": ("s", "s_nom", "w_d", "integral", "u_ff", "nonfinite"),
+}
+# Estimator signals of each kind: python name -> C signal name.
+_EST_SIGNALS: dict[str, dict[str, str]] = {
+    "none": {},
+    "difference": {},
+    "levant": {"est_innovation": "est_innovation"},
+    "kalman": {
+        "est_innovation": "est_innovation",
+        "est_nis": "est_nis",
+        "est_accel": "est_x2",
+        "est_w_std": "est_w_std",
+    },
+    "model": {
+        "est_innovation": "est_innovation",
+        "est_nis": "est_nis",
+        "est_bias": "est_x2",
+        "est_w_std": "est_w_std",
+    },
+}
 
 
 def available() -> bool:
@@ -108,15 +152,23 @@ def _non_default(obj: object) -> list[str]:
     return out
 
 
-def unsupported(controller: ControllerSpec, runs: Sequence[RunSpec]) -> list[str]:
-    """Features of these runs that the C runtime does not implement (empty: it can run them)."""
+def unsupported(
+    controller: ControllerSpec,
+    runs: Sequence[RunSpec],
+    estimator: EstimatorSpec | None = None,
+) -> list[str]:
+    """Features of these runs that the C runtime does not implement (empty: it can run them).
+
+    Every built-in controller kind, estimator kind and realism extension is implemented; what can
+    remain is a field added to the run dataclasses later and not yet ported.
+    """
     reasons: list[str] = []
-    if controller.kind not in ("smc", "fsmc", "pid"):
+    if controller.kind not in _C_KINDS:
         reasons.append(f"controller.kind = {controller.kind!r}")
+    if estimator is not None and estimator.kind not in _EST_KINDS:
+        reasons.append(f"estimator.kind = {estimator.kind!r}")
     for r in runs:
         extra = [x for part in (r.plant, r.actuator, r.disturbance) for x in _non_default(part)]
-        if getattr(r, "sensor", None) is not None:
-            extra.append("sensor")
         reasons.extend(x for x in extra if x not in reasons)
     return reasons
 
@@ -128,6 +180,44 @@ def controller_config(spec: ControllerSpec, dt: float) -> dict[str, object]:
         assert pid is not None
         return {"kind": "pid", "kp": pid.kp, "ki": pid.ki, "kd": pid.kd, "u_limit": pid.u_limit}
     nm = spec.nominal
+    sigma = 1.0 if spec.error == "z_minus_zd" else -1.0
+    model = {"m_hat": nm.mass, "c_hat": nm.damping, "d_hat": nm.disturbance, "phi": spec.phi}
+    if spec.kind == "super_twisting":
+        st = spec.super_twisting or SuperTwistingSpec()
+        return {
+            "kind": spec.kind,
+            "sigma": sigma,
+            "lam": spec.lam,
+            "k1": st.k1,
+            "k2": st.k2,
+            **model,
+        }
+    if spec.kind == "integral_smc":
+        initial: IntegralInit = (
+            spec.integral_smc.initial if spec.integral_smc is not None else "zero_surface"
+        )
+        return {
+            "kind": spec.kind,
+            "sigma": sigma,
+            "lam": spec.lam,
+            "k0": spec.k,
+            "switching": spec.switching,
+            "initial": initial,
+            **model,
+        }
+    if spec.kind == "cascaded":
+        cs = spec.cascaded or CascadedSpec()
+        return {
+            "kind": spec.kind,
+            "lam": spec.lam,
+            "kp_depth": cs.kp_depth,
+            "kp_rate": cs.kp_rate,
+            "ki_rate": cs.ki_rate,
+            "rate_max": cs.rate_max,
+            "u_limit": cs.u_limit,
+            "feedforward": cs.feedforward,
+            **model,
+        }
     cfg: dict[str, object] = {
         "kind": "smc",
         "sigma": 1.0 if spec.error == "z_minus_zd" else -1.0,
@@ -146,9 +236,74 @@ def controller_config(spec: ControllerSpec, dt: float) -> dict[str, object]:
     return cfg
 
 
-def _runs_array(runs: Sequence[RunSpec], timing: Timing) -> tuple[Any, list[np.ndarray]]:
+def estimator_config(
+    spec: EstimatorSpec | None, controller: ControllerSpec, runs: Sequence[RunSpec]
+) -> dict[str, object] | None:
+    """The runtime's estimator configuration (``None`` for ``kind = "none"``).
+
+    ``noise_std = nan`` follows the first run's sensor, as the python backend's filter does (the
+    api batches runs by their resolved ``noise_std``).
+    """
+    if spec is None or spec.kind == "none":
+        return None
+    nm = controller.nominal
+    sensor = runs[0].sensor if runs else None
+    std = resolved_noise_std(spec, sensor) if spec.kind in ("kalman", "model") else 1.0
+    return {
+        "kind": spec.kind,
+        "lipschitz": spec.lipschitz,
+        "lambda0": spec.lambda0,
+        "lambda1": spec.lambda1,
+        "jerk_psd": spec.jerk_psd,
+        "accel_psd": spec.accel_psd,
+        "bias_psd": spec.bias_psd,
+        "noise_std": std,
+        "init_std_w": spec.init_std_w,
+        "init_std_x2": spec.init_std_a if spec.kind == "kalman" else spec.init_std_b,
+        "m_hat": nm.mass,
+        "c_hat": nm.damping,
+        "d_hat": nm.disturbance,
+    }
+
+
+def _realism(r: RunSpec, timing: Timing, with_estimator: bool, row: Any) -> dict[str, np.ndarray]:
+    """Fill the realism fields of one run's struct; the arrays it points to (pre-computed here
+    exactly as :class:`fuzzysmc.realism.RealismBatch` computes them) are returned."""
+    n_steps, sub, h = timing.n_steps, timing.substeps, timing.h
+    parts: dict[str, np.ndarray] = {}
+    if with_estimator:
+        sensor = r.sensor or IDEAL_SENSOR
+        row["sensor_decimation"] = sensor.decimation(timing.dt)
+        row["sensor_bias"] = sensor.bias
+        row["sensor_q"] = sensor.quantisation
+        parts["sensor_noise"] = sensor.draw_noise(r.seed, sensor.n_samples(n_steps, timing.dt))
+    a = r.actuator
+    row["deadband"] = a.deadband
+    if a.thrust_map is not None:
+        parts["map_x"] = np.array([p[0] for p in a.thrust_map], dtype=np.float64)
+        parts["map_y"] = np.array([p[1] for p in a.thrust_map], dtype=np.float64)
+    d = r.disturbance
+    if d.waves is not None:
+        comp = d.waves.components(r.seed)
+        parts.update(wave_amp=comp.amp, wave_omega=comp.omega, wave_k=comp.k, wave_phase=comp.phase)
+    if d.current is not None:
+        hc = substep_hold(d.current.hold, h, "disturbance.current.hold")
+        row["current_hold"] = hc
+        parts["current"] = d.current.draw(r.seed, (n_steps * sub) // hc + 1)
+    drop = r.plant.payload_drop
+    if drop is not None:
+        row["drop_substep"] = drop.first_substep(h)
+        row["drop_mass"] = drop.delta_mass
+        row["drop_force"] = drop.delta_buoyancy
+    return parts
+
+
+def _runs_array(
+    runs: Sequence[RunSpec], timing: Timing, with_estimator: bool = False
+) -> tuple[Any, list[np.ndarray], list[dict[str, np.ndarray]]]:
     arr = cb.make_runs(len(runs))
     noise: list[np.ndarray] = []
+    realism: list[dict[str, np.ndarray]] = []
     for i, r in enumerate(runs):
         p, a, d, ref = r.plant, r.actuator, r.disturbance, r.reference
         hs = hold_steps(d, timing)
@@ -176,16 +331,23 @@ def _runs_array(runs: Sequence[RunSpec], timing: Timing) -> tuple[Any, list[np.n
         arr[i]["z0"], arr[i]["w0"], arr[i]["depth_limit"] = p.z0, p.w0, p.depth_limit
         arr[i]["hold_steps"] = hs
         noise.append(d.draw_noise(r.seed, noise_length(hs, timing)))
-    return arr, noise
+        realism.append(_realism(r, timing, with_estimator, arr[i]))
+    return arr, noise, realism
 
 
 def _threads(n_runs: int) -> int:
     return max(1, min(n_runs, os.cpu_count() or 1, 8))
 
 
-def _check(controller: ControllerSpec, runs: Sequence[RunSpec]) -> None:
+def _check(
+    controller: ControllerSpec, runs: Sequence[RunSpec], estimator: EstimatorSpec | None
+) -> None:
     require()
-    reasons = unsupported(controller, runs)
+    reasons = unsupported(controller, runs, estimator)
+    if estimator is None or estimator.kind == "none":
+        reasons.extend(
+            f"run {i}: a sensor without an estimator" for i, r in enumerate(runs) if r.sensor
+        )
     if reasons:
         raise CBackendUnavailable(
             "the C runtime does not implement " + ", ".join(reasons) + "; use backend='python'"
@@ -193,19 +355,41 @@ def _check(controller: ControllerSpec, runs: Sequence[RunSpec]) -> None:
 
 
 def _run(
-    spec: ControllerSpec, runs: Sequence[RunSpec], timing: Timing, mode: cb.Mode, threads: int
+    spec: ControllerSpec,
+    runs: Sequence[RunSpec],
+    timing: Timing,
+    mode: cb.Mode,
+    threads: int,
+    estimator: EstimatorSpec | None,
 ) -> dict[str, Any]:
-    _check(spec, runs)
-    arr, noise = _runs_array(runs, timing)
+    _check(spec, runs, estimator)
+    est = estimator_config(estimator, spec, runs)
+    arr, noise, realism = _runs_array(runs, timing, est is not None)
     cfg = controller_config(spec, timing.dt)
     return cb.run_batch(
-        cfg, arr, noise, timing.n_steps, timing.dt, timing.substeps, mode=mode, n_threads=threads
+        cfg,
+        arr,
+        noise,
+        timing.n_steps,
+        timing.dt,
+        timing.substeps,
+        mode=mode,
+        n_threads=threads,
+        estimator=est,
+        realism=realism,
     )
 
 
-def simulate_runs(spec: ControllerSpec, runs: Sequence[RunSpec], timing: Timing) -> list[Result]:
-    """Simulate a batch of runs sharing ``spec`` and ``timing`` in C, with full traces."""
-    out = _run(spec, runs, timing, "full", _threads(len(runs)))
+def simulate_runs(
+    spec: ControllerSpec,
+    runs: Sequence[RunSpec],
+    timing: Timing,
+    estimator: EstimatorSpec | None = None,
+) -> list[Result]:
+    """Simulate a batch of runs sharing ``spec``, ``estimator`` and ``timing`` in C, with full
+    traces (the same trace and signal names as the python backend)."""
+    out = _run(spec, runs, timing, "full", _threads(len(runs)), estimator)
+    est_kind = estimator.kind if estimator is not None else "none"
     t_grid = np.arange(timing.n_steps, dtype=np.float64) * timing.dt
     results = []
     for i, r in enumerate(runs):
@@ -213,11 +397,17 @@ def simulate_runs(spec: ControllerSpec, runs: Sequence[RunSpec], timing: Timing)
         traces = {
             name: np.array(out[c][i, :nv], dtype=np.float64) for name, c in _TRACE_MAP.items()
         }
-        signals = (
-            {}
-            if spec.kind == "pid"
-            else {name: np.array(out[name][i, :nv], dtype=np.float64) for name in _SIGNAL_NAMES}
-        )
+        if est_kind != "none":
+            for name in ESTIMATION_TRACE_NAMES:
+                traces[name] = np.array(out[name][i, :nv], dtype=np.float64)
+        if r.disturbance.current is not None:
+            traces["current"] = np.array(out["current"][i, :nv], dtype=np.float64)
+        signals = {
+            name: np.array(out[c][i, :nv], dtype=np.float64)
+            for name, c in _EST_SIGNALS[est_kind].items()
+        }
+        for name in _KIND_SIGNALS[spec.kind]:
+            signals[name] = np.array(out[name][i, :nv], dtype=np.float64)
         meta: dict[str, Any] = {"seed": int(r.seed), "n_runs_in_batch": len(runs)}
         if r.meta:
             meta.update(r.meta)
@@ -241,11 +431,16 @@ def simulate_runs(spec: ControllerSpec, runs: Sequence[RunSpec], timing: Timing)
 
 
 def simulate_metrics(
-    spec: ControllerSpec, runs: Sequence[RunSpec], timing: Timing, *, n_threads: int | None = None
+    spec: ControllerSpec,
+    runs: Sequence[RunSpec],
+    timing: Timing,
+    *,
+    n_threads: int | None = None,
+    estimator: EstimatorSpec | None = None,
 ) -> list[Metrics]:
     """Metrics only (accumulated online in C, no traces stored): for large studies."""
     threads = n_threads if n_threads is not None else _threads(len(runs))
-    out = _run(spec, runs, timing, "metrics", threads)
+    out = _run(spec, runs, timing, "metrics", threads, estimator)
     met = out["metrics"]
     rows = []
     for i in range(len(runs)):

@@ -184,14 +184,18 @@ class RealismBatch:
         return out
 
     def wave_force(self, t: float, z: FloatArray) -> FloatArray:
-        """``Σ_i amp_i exp(-k_i max(z, 0)) cos(ω_i t + ε_i)`` per run (N)."""
+        """``Σ_i amp_i exp(-k_i max(z, 0)) cos(ω_i t + ε_i)`` per run (N).
+
+        Summed sequentially in component order (``cumsum``, not numpy's pairwise ``sum``), the
+        order the C runtime uses, so that both backends round the sum alike.
+        """
         zz = np.maximum(z, 0.0)[:, None]
         terms = (
             self.wave_amp
             * np.exp(-self.wave_k * zz)
             * np.cos(self.wave_omega * t + self.wave_phase)
         )
-        out: FloatArray = np.sum(terms, axis=1)
+        out: FloatArray = np.cumsum(terms, axis=1)[:, -1]
         return out
 
     def held(

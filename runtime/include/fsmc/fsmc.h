@@ -1,5 +1,6 @@
 /*
- * fsmc/fsmc.h - umbrella header of the controller library (fsmc). The host-only simulation
+ * fsmc/fsmc.h - umbrella header of the controller library (fsmc): FIS, surface, SMC, PID,
+ * estimators and the baseline controllers. The host-only simulation
  * (fsmc/sim.h, library fsmc_sim) is not included: a vehicle never needs it.
  */
 #ifndef FSMC_FSMC_H
@@ -10,5 +11,7 @@
 #include "fsmc/surface.h"
 #include "fsmc/smc.h"
 #include "fsmc/pid.h"
+#include "fsmc/estimators.h"
+#include "fsmc/baselines.h"
 
 #endif /* FSMC_FSMC_H */

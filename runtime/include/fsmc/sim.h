@@ -6,6 +6,11 @@
  * disturbance (bias + sinusoid + held pre-drawn noise), references, RK4 with the command held
  * over each control period (zero-order hold), divergence detection, online metrics, and the batch
  * entry point fsmc_sim_batch that runs N independent runs with one controller configuration.
+ * The realism extensions (docs/architecture.md, "Realism extensions") are here too: the depth
+ * sensor (sampling, hold, bias, quantisation; noise pre-drawn by the caller), an estimator between
+ * sensor and controller (fsmc/estimators.h), the thruster dead-band and command-to-thrust map,
+ * the wave force (components pre-computed by the caller), the vertical current (the held velocity
+ * sequence pre-computed by the caller) and the payload drop.
  * The floating-point order follows docs/architecture.md and the Python reference
  * (fuzzysmc.simulate) operation by operation, so that both agree to the last bit where libm does.
  *
@@ -17,6 +22,8 @@
 #ifndef FSMC_SIM_H
 #define FSMC_SIM_H
 
+#include "fsmc/baselines.h"
+#include "fsmc/estimators.h"
 #include "fsmc/pid.h"
 #include "fsmc/smc.h"
 #include "fsmc/types.h"
@@ -25,7 +32,7 @@
 extern "C" {
 #endif
 
-#define FSMC_SIM_ABI_VERSION 1
+#define FSMC_SIM_ABI_VERSION 2
 
 /* ---------------------------------------------------------------- references */
 
@@ -116,6 +123,48 @@ void fsmc_plant_deriv(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_r
                       fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u_s, fsmc_real_t noise,
                       fsmc_real_t dx[3]);
 
+/* Values held over one integration sub-step j (docs/architecture.md, "Plant with current, waves
+ * and payload drop"): d_held = (noise + F_wave(t_s, z_j)) + dB [j >= j_drop] replaces the noise
+ * sample, m_off = dm [j >= j_drop] is added to m(t), v_c is the current (the drag acts on
+ * w - v_c). All 0 reproduce fsmc_plant_deriv bit for bit. */
+typedef struct {
+    fsmc_real_t d_held; /* N */
+    fsmc_real_t m_off;  /* kg */
+    fsmc_real_t v_c;    /* m/s, positive down */
+} fsmc_plant_held_t;
+
+/* dx = (w, (force - c(t) w_r |w_r| - d) / (m(t) + m_off), lag) with w_r = w - v_c and
+ * d = fsmc_dist_eval(dist, t, d_held); force = x[2] when tau > 0, else u. */
+void fsmc_plant_deriv_ex(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                         fsmc_real_t t, const fsmc_real_t x[3], fsmc_real_t u,
+                         const fsmc_plant_held_t *held, fsmc_real_t dx[3]);
+
+/* fsmc_plant_rk4 with held values (u is the produced thrust u_t the lag follows). */
+void fsmc_plant_rk4_ex(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_real_t tau,
+                       fsmc_real_t t, fsmc_real_t h, fsmc_real_t u,
+                       const fsmc_plant_held_t *held, fsmc_real_t x[3]);
+
+/* ---------------------------------------------------------------- realism host models */
+
+/* Sensor reading Q((z + bias) + noise), Q(x) = q floor(x/q + 1/2) for q > 0, x for q = 0. */
+fsmc_real_t fsmc_sensor_sample(fsmc_real_t z, fsmc_real_t bias, fsmc_real_t q,
+                               fsmc_real_t noise);
+
+/* Dead-band delta >= 0: sign(u) max(|u| - delta, 0) (u itself for delta = 0). */
+fsmc_real_t fsmc_thrust_deadband(fsmc_real_t u, fsmc_real_t delta);
+
+/* Piecewise-linear map with numpy.interp semantics over n >= 1 breakpoints (x strictly
+ * increasing): y[0] below x[0], y[n-1] at and above x[n-1], y[i] at x[i], else
+ * s_i (u - x_i) + y_i with s_i = (y[i+1] - y[i]) / (x[i+1] - x[i]). NaN gives NaN. */
+fsmc_real_t fsmc_thrust_map(fsmc_real_t u, int64_t n, const fsmc_real_t *x,
+                            const fsmc_real_t *y);
+
+/* F_wave(t, z) = sum_{i = 0..n-1} (amp_i exp(-k_i max(z, 0))) cos(omega_i t + phase_i), summed
+ * sequentially in index order (the Python reference uses the same order). */
+fsmc_real_t fsmc_wave_force(fsmc_real_t t, fsmc_real_t z, int64_t n, const fsmc_real_t *amp,
+                            const fsmc_real_t *omega, const fsmc_real_t *k,
+                            const fsmc_real_t *phase);
+
 /* One classical RK4 step of size h [s] from time t, stage times t, t+h/2, t+h/2, t+h:
  *   x_new = x + (h/6) (k1 + 2 k2 + 2 k3 + k4),  stage states x + (h/2) k1, x + (h/2) k2,
  *   x + h k3. u_s and the noise sample are held over the step. */
@@ -174,13 +223,27 @@ void fsmc_metrics_finish(const fsmc_metrics_acc_t *acc, int32_t diverged,
 
 /* ---------------------------------------------------------------- batch */
 
-typedef enum { FSMC_CTRL_SMC = 0, FSMC_CTRL_PID = 1 } fsmc_ctrl_kind_t;
+typedef enum {
+    FSMC_CTRL_SMC = 0,
+    FSMC_CTRL_PID = 1,
+    FSMC_CTRL_STSMC = 2,  /* super-twisting SMC */
+    FSMC_CTRL_ISMC = 3,   /* integral SMC */
+    FSMC_CTRL_CASCADE = 4 /* cascaded depth hold */
+} fsmc_ctrl_kind_t;
 
-/* Controller shared by all runs of a batch; pid.dt is replaced by the simulation dt. */
+/* Controller (and estimator) shared by all runs of a batch; the dt of pid, stsmc, ismc, cascade
+ * and est is replaced by the simulation dt. est.kind = FSMC_EST_NONE: the controller acts on the
+ * true state and the sensor fields of the runs are ignored; otherwise every run's sensor feeds the
+ * estimator and the controller acts on (z_hat, w_hat). */
 typedef struct {
     int32_t kind; /* fsmc_ctrl_kind_t */
     fsmc_smc_cfg_t smc;
     fsmc_pid_cfg_t pid;
+    fsmc_stsmc_cfg_t stsmc;
+    fsmc_ismc_cfg_t ismc;
+    fsmc_cascade_cfg_t cascade;
+    fsmc_real_t phi; /* m/s, boundary layer of the reaching metrics for the baselines */
+    fsmc_est_cfg_t est;
 } fsmc_sim_ctrl_cfg_t;
 
 typedef struct {
@@ -202,6 +265,32 @@ typedef struct {
     int64_t hold_steps;        /* sub-steps per noise sample, round(hold / h) (>= 1) */
     int64_t n_noise;           /* length of noise; 0 = no noise term */
     const fsmc_real_t *noise;  /* N, pre-drawn samples, >= fsmc_sim_noise_needed() if used */
+    /* sensor (read only when the batch has an estimator) */
+    int64_t sensor_decimation;        /* control periods per sample, round(1/(rate dt)); 0 = 1 */
+    fsmc_real_t sensor_bias;          /* m */
+    fsmc_real_t sensor_q;             /* m, quantum (>= 0, 0 = none) */
+    int64_t n_sensor_noise;           /* 0 = noise-free; else >= (n_steps - 1)/decimation + 1 */
+    const fsmc_real_t *sensor_noise;  /* m, pre-drawn noise_std * standard_normal */
+    /* thruster: dead-band, then the command-to-thrust map (n_map = 0: none) */
+    fsmc_real_t deadband;             /* N (>= 0) */
+    int64_t n_map;                    /* breakpoints */
+    const fsmc_real_t *map_x;         /* N, strictly increasing */
+    const fsmc_real_t *map_y;         /* N */
+    /* waves (n_waves = 0: none) */
+    int64_t n_waves;
+    const fsmc_real_t *wave_amp;      /* N, G omega^2 a */
+    const fsmc_real_t *wave_omega;    /* rad/s */
+    const fsmc_real_t *wave_k;        /* 1/m */
+    const fsmc_real_t *wave_phase;    /* rad */
+    /* vertical current: sample current[j / current_hold] over sub-step j (n_current = 0: none) */
+    int64_t current_hold;             /* sub-steps per sample (>= 1) */
+    int64_t n_current;                /* >= fsmc_sim_noise_needed(cfg, current_hold) if used */
+    const fsmc_real_t *current;       /* m/s, positive down */
+    /* payload drop from sub-step drop_substep on (< 0: none; a zero-initialised run adds 0 kg and
+     * 0 N, which is exact: every zero-initialised realism field is off) */
+    int64_t drop_substep;
+    fsmc_real_t drop_mass;            /* kg, added to m(t) */
+    fsmc_real_t drop_force;           /* N, added to d */
 } fsmc_sim_run_t;
 
 /* Logged signals (docs/architecture.md, simulator step 5), index into fsmc_sim_out_t.trace. */
@@ -221,6 +310,19 @@ typedef enum {
     FSMC_SIG_K,       /* N */
     FSMC_SIG_U_EQ,    /* N */
     FSMC_SIG_U_SW,    /* N */
+    FSMC_SIG_Z_MEAS,  /* m, held sensor reading (estimator batches; else NaN) */
+    FSMC_SIG_Z_HAT,   /* m, estimate the controller acted on */
+    FSMC_SIG_W_HAT,   /* m/s */
+    FSMC_SIG_EST_INNOVATION, /* m, NaN between samples */
+    FSMC_SIG_EST_NIS,        /* NaN between samples */
+    FSMC_SIG_EST_X2,         /* m/s^2, kalman acceleration / model bias */
+    FSMC_SIG_EST_W_STD,      /* m/s */
+    FSMC_SIG_CURRENT, /* m/s, current at t_k (NaN for runs without one) */
+    FSMC_SIG_V,       /* N, super-twisting integral term */
+    FSMC_SIG_INTEGRAL,/* integral SMC (m s) / cascaded (m) integrator */
+    FSMC_SIG_W_D,     /* m/s, cascaded rate demand */
+    FSMC_SIG_U_FF,    /* N, cascaded feed-forward */
+    FSMC_SIG_NONFINITE, /* 1 when the controller got a non-finite measurement (SMC, baselines) */
     FSMC_SIM_N_SIGNALS
 } fsmc_signal_t;
 
@@ -283,7 +385,7 @@ typedef enum {
 
 /* Step one fresh controller through n given inputs (rows of in: t, z, w, z_d, zd_dot, zd_ddot);
  * out is n x FSMC_REPLAY_N_COLS, step_status (may be NULL) receives each step's status.
- * PID rows carry NaN signals. */
+ * PID rows carry NaN signals; baseline rows NaN for the signals they do not have. */
 fsmc_status_t fsmc_sim_ctrl_replay(const fsmc_sim_ctrl_cfg_t *ctrl, int64_t n,
                                    const fsmc_real_t *in, fsmc_real_t *out,
                                    int32_t *step_status);
@@ -296,6 +398,7 @@ typedef struct {
     int32_t max_inputs, max_terms, max_rules, n_signals;
     int32_t sizeof_fis, sizeof_smc_cfg, sizeof_pid_cfg, sizeof_ctrl_cfg, sizeof_sim_cfg;
     int32_t sizeof_run, sizeof_out, sizeof_metrics;
+    int32_t sizeof_est_cfg, sizeof_stsmc_cfg, sizeof_ismc_cfg, sizeof_cascade_cfg;
 } fsmc_sim_abi_t;
 
 /* Fill *abi (lets a foreign-function wrapper verify its struct mirrors). */

@@ -118,11 +118,15 @@ class WaveComponents:
     phase: FloatArray
 
     def force(self, t: float | FloatArray, z: float | FloatArray) -> FloatArray:
-        """``F_wave`` (N) at time(s) ``t`` (s) and depth(s) ``z`` (m, broadcast together)."""
+        """``F_wave`` (N) at time(s) ``t`` (s) and depth(s) ``z`` (m, broadcast together).
+
+        The components are summed sequentially in index order (as the simulator and the C
+        runtime do).
+        """
         tt = np.asarray(t, dtype=np.float64)[..., None]
         zz = np.maximum(np.asarray(z, dtype=np.float64), 0.0)[..., None]
         terms = self.amp * np.exp(-self.k * zz) * np.cos(self.omega * tt + self.phase)
-        out: FloatArray = np.sum(terms, axis=-1)
+        out: FloatArray = np.cumsum(terms, axis=-1)[..., -1]
         return out
 
     @property

@@ -1,0 +1,127 @@
+/*
+ * fsmc/baselines.h - baseline depth controllers (docs/architecture.md, "Realism extensions",
+ * "Baseline controllers"): super-twisting SMC, integral SMC and the cascaded depth hold.
+ * Vehicle library fsmc: no allocation, no stdio, no globals; the caller owns every struct.
+ * Same operations, in the same floating-point order, as fuzzysmc.control.baselines.
+ *
+ * Shared: e = sigma (z - z_d), e_dot = sigma (w - zd_dot). A non-finite z or w is replaced by
+ * z_d, zd_dot for the signals, the command is 0, out->nonfinite = 1, the integrator is not
+ * updated and the step returns FSMC_ERR_NONFINITE.
+ */
+#ifndef FSMC_BASELINES_H
+#define FSMC_BASELINES_H
+
+#include "fsmc/types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Signals of one step (NaN where a signal does not apply to the controller). */
+typedef struct {
+    fsmc_real_t u;         /* N, command */
+    fsmc_real_t s;         /* m/s, the controller's own sliding variable */
+    fsmc_real_t s_nom;     /* m/s, e_dot + lam e (cascaded: (w - zd_dot) - lam (z_d - z)) */
+    fsmc_real_t lam;       /* 1/s */
+    fsmc_real_t gamma;     /* m/s */
+    fsmc_real_t k;         /* N */
+    fsmc_real_t u_eq;      /* N */
+    fsmc_real_t u_sw;      /* N */
+    fsmc_real_t v;         /* N, super-twisting integral term (before the update) */
+    fsmc_real_t integral;  /* integral_smc: m s; cascaded: m (before the update) */
+    fsmc_real_t w_d;       /* m/s, cascaded rate demand */
+    fsmc_real_t u_ff;      /* N, cascaded feed-forward */
+    fsmc_real_t nonfinite; /* 1 when the measurement was non-finite, else 0 */
+} fsmc_baseline_out_t;
+
+/* ---------------------------------------------------------------- super-twisting SMC */
+/* s = e_dot + lam e; u_eq = c_hat w|w| + d_hat + m_hat (zd_ddot - (sigma lam) e_dot);
+ * u_sw = -sigma ((k1 sqrt|s|) sign(s) + v); u = u_eq + u_sw; then v += (dt k2) sign(s). */
+typedef struct {
+    fsmc_real_t sigma; /* +1: e = z - z_d, -1: e = z_d - z */
+    fsmc_real_t lam;   /* 1/s (> 0) */
+    fsmc_real_t k1;    /* N (m/s)^-1/2 (> 0) */
+    fsmc_real_t k2;    /* N/s (> 0) */
+    fsmc_real_t m_hat; /* kg (> 0) */
+    fsmc_real_t c_hat; /* kg/m */
+    fsmc_real_t d_hat; /* N */
+    fsmc_real_t dt;    /* s (> 0) */
+} fsmc_stsmc_cfg_t;
+
+typedef struct {
+    fsmc_stsmc_cfg_t cfg;
+    fsmc_real_t v; /* N */
+} fsmc_stsmc_t;
+
+fsmc_status_t fsmc_stsmc_init(fsmc_stsmc_t *obj, const fsmc_stsmc_cfg_t *cfg);
+void fsmc_stsmc_reset(fsmc_stsmc_t *obj);
+fsmc_status_t fsmc_stsmc_step(fsmc_stsmc_t *obj, fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d,
+                              fsmc_real_t zd_dot, fsmc_real_t zd_ddot, fsmc_baseline_out_t *out);
+
+/* ---------------------------------------------------------------- integral SMC */
+/* L2 = lam lam; first step: I = -(e_dot + (2 lam) e) / L2 (initial = 0) or 0 (initial = 1);
+ * gamma = L2 I; s = e_dot + (2 lam) e + gamma;
+ * u_eq = c_hat w|w| + d_hat + m_hat (zd_ddot - sigma ((2 lam) e_dot + L2 e));
+ * u_sw = (-sigma k) sw(s / phi); u = u_eq + u_sw; then I += dt e. */
+typedef enum { FSMC_ISMC_ZERO_SURFACE = 0, FSMC_ISMC_ZERO = 1 } fsmc_ismc_init_t;
+
+typedef struct {
+    fsmc_real_t sigma;
+    fsmc_real_t lam;     /* 1/s (> 0) */
+    fsmc_real_t k;       /* N (> 0) */
+    fsmc_real_t phi;     /* m/s (> 0) */
+    fsmc_real_t m_hat;   /* kg (> 0) */
+    fsmc_real_t c_hat;   /* kg/m */
+    fsmc_real_t d_hat;   /* N */
+    fsmc_real_t dt;      /* s (> 0) */
+    int32_t switching;   /* fsmc_switch_t (fsmc/surface.h) */
+    int32_t initial;     /* fsmc_ismc_init_t */
+} fsmc_ismc_cfg_t;
+
+typedef struct {
+    fsmc_ismc_cfg_t cfg;
+    int32_t started;      /* 0 until the first step initialises the integral */
+    fsmc_real_t integral; /* m s */
+} fsmc_ismc_t;
+
+fsmc_status_t fsmc_ismc_init(fsmc_ismc_t *obj, const fsmc_ismc_cfg_t *cfg);
+void fsmc_ismc_reset(fsmc_ismc_t *obj);
+fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d,
+                             fsmc_real_t zd_dot, fsmc_real_t zd_ddot, fsmc_baseline_out_t *out);
+
+/* ---------------------------------------------------------------- cascaded depth hold */
+/* e_p = z_d - z; w_d = min(max(kp_depth e_p + zd_dot, -rate_max), rate_max); e_w = w_d - w;
+ * u_ff = c_hat w_d|w_d| + d_hat + m_hat zd_ddot (or 0); u_raw = kp_rate e_w + ki_rate I + u_ff;
+ * I += e_w dt unless (u_raw > u_limit and e_w > 0) or (u_raw < -u_limit and e_w < 0);
+ * u = min(max(u_raw, -u_limit), u_limit); s = (w - zd_dot) - kp_depth e_p,
+ * s_nom = (w - zd_dot) - lam e_p. */
+typedef struct {
+    fsmc_real_t kp_depth; /* 1/s (> 0) */
+    fsmc_real_t kp_rate;  /* N s/m (> 0) */
+    fsmc_real_t ki_rate;  /* N/m (>= 0) */
+    fsmc_real_t rate_max; /* m/s (> 0) */
+    fsmc_real_t u_limit;  /* N (> 0, may be +Inf) */
+    fsmc_real_t lam;      /* 1/s (> 0), slope of the logged s_nom */
+    fsmc_real_t m_hat;    /* kg */
+    fsmc_real_t c_hat;    /* kg/m */
+    fsmc_real_t d_hat;    /* N */
+    fsmc_real_t dt;       /* s (> 0) */
+    int32_t feedforward;  /* 1: add u_ff */
+} fsmc_cascade_cfg_t;
+
+typedef struct {
+    fsmc_cascade_cfg_t cfg;
+    fsmc_real_t integral; /* m */
+} fsmc_cascade_t;
+
+fsmc_status_t fsmc_cascade_init(fsmc_cascade_t *obj, const fsmc_cascade_cfg_t *cfg);
+void fsmc_cascade_reset(fsmc_cascade_t *obj);
+fsmc_status_t fsmc_cascade_step(fsmc_cascade_t *obj, fsmc_real_t z, fsmc_real_t w,
+                                fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
+                                fsmc_baseline_out_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FSMC_BASELINES_H */
