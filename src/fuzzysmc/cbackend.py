@@ -135,9 +135,10 @@ def require() -> None:
         ) from None
 
 
-def _non_default(obj: object) -> list[str]:
+def _non_default(obj: object, supported: dict[type, frozenset[str]] | None = None) -> list[str]:
+    """``section.field`` names of ``obj`` outside ``supported`` that differ from their defaults."""
     cls = type(obj)
-    allowed = _SUPPORTED.get(cls, frozenset())
+    allowed = (_SUPPORTED if supported is None else supported).get(cls, frozenset())
     out = []
     for f in dataclasses.fields(obj):  # type: ignore[arg-type]
         if f.name in allowed:

@@ -47,6 +47,9 @@ from typing import Any, Literal, TextIO
 
 import numpy as np
 
+from fuzzysmc.plants.actuator import Actuator
+from fuzzysmc.plants.depth import DepthPlant
+from fuzzysmc.plants.disturbance import Disturbance
 from fuzzysmc.scenario import Scenario
 
 __all__ = [
@@ -236,13 +239,46 @@ def _check_exportable(sc: Scenario) -> None:
             "implements 'smc', 'fsmc' and 'pid'"
         )
     reasons = cbackend.unsupported(sc.controller, [_run_spec(sc)])
-    if sc.estimator.kind != "none":
-        reasons.append(f"estimator.kind = {sc.estimator.kind!r}")
     if reasons:
         raise ExportError(
             "the C runtime does not implement " + ", ".join(reasons) + " (export-c needs a "
             "scenario that backend='c' can run)"
         )
+    demo_only = [
+        x
+        for part in (sc.plant, sc.actuator, sc.disturbance)
+        for x in cbackend._non_default(part, _DEMO_SUPPORTED)
+    ]
+    if sc.sensor is not None:
+        demo_only.append("sensor")
+    if sc.estimator.kind != "none":
+        demo_only.append(f"estimator.kind = {sc.estimator.kind!r}")
+    if demo_only:
+        raise ExportError(
+            "export-c's demo closed loop models the paper's plant, actuator and disturbance only; "
+            f"{', '.join(demo_only)} run in simulation (backend='c') but not in the exported demo: "
+            "set them to their defaults for the export"
+        )
+
+
+# What the exported demo loop (main_<name>.c) simulates: the base plant of Eq. (11).
+_DEMO_SUPPORTED: dict[type, frozenset[str]] = {
+    DepthPlant: frozenset(
+        {
+            "mass",
+            "damping",
+            "mass_amplitude",
+            "mass_period",
+            "damping_amplitude",
+            "damping_period",
+            "z0",
+            "w0",
+            "depth_limit",
+        }
+    ),
+    Actuator: frozenset({"thrust_max", "rate_max", "tau"}),
+    Disturbance: frozenset({"sigma", "hold", "bias", "amplitude", "period", "phase", "bound"}),
+}
 
 
 def _limits(fis_list: Sequence[Any]) -> tuple[int, int, int]:

@@ -366,9 +366,9 @@ def test_python_only_controller_is_refused(tmp_path: Path) -> None:
     assert not (tmp_path / "exp").exists()
 
 
-def test_python_only_feature_is_refused(tmp_path: Path) -> None:
+def test_estimator_scenario_is_refused(tmp_path: Path) -> None:
     sc = fuzzysmc.load_scenario("suite_sensor_10hz")
-    with pytest.raises(ExportError, match="does not implement"):
+    with pytest.raises(ExportError, match="estimator.kind = 'kalman'"):
         export_c(sc, tmp_path / "exp")
 
 
@@ -429,4 +429,24 @@ def test_cli_bad_input_exits_2(argv: list[str], needle: str, tmp_path: Path) -> 
     code, out, err = _cli(["export-c", *argv, "--out", str(tmp_path / "x")])
     assert code == 2 and out == ""
     assert err.startswith("error: ") and err.count("\n") == 1 and needle in err
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.parametrize(
+    ("name", "key"),
+    [
+        ("suite_waves", "disturbance.waves"),
+        ("suite_sensor_10hz", "sensor"),
+        ("suite_payload_drop", "depthplant.payload_drop"),
+    ],
+)
+def test_export_refuses_simulation_only_extensions(
+    name: str, key: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The demo loop models the paper's plant only: realism extensions are refused, by name."""
+    from fuzzysmc import cli
+
+    code = cli.main(["export-c", name, "--out", str(tmp_path / "x")])
+    assert code == 2
+    assert key in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
