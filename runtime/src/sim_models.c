@@ -173,6 +173,25 @@ void fsmc_plant_rk4_ex(const fsmc_plant_t *plant, const fsmc_dist_t *dist, fsmc_
     fsmc_real_t k1[3], k2[3], k3[3], k4[3], xs[3];
     int i;
 
+    if (n == 2 && plant->mass_amp == FSMC_R(0.0) && plant->damping_amp == FSMC_R(0.0) &&
+        dist->amplitude == FSMC_R(0.0) && held->v_c == FSMC_R(0.0) &&
+        held->m_off == FSMC_R(0.0)) {
+        /* Time-invariant plant without lag (the paper's case): the operations of the general path
+         * below (w - 0 = w, m + 0 = m exactly), without re-deciding them at every stage. */
+        const fsmc_real_t m = plant->mass, c = plant->damping, z = x[0], w = x[1];
+        const fsmc_real_t d = dist->bias + held->d_held;
+        fsmc_real_t w2, w3, w4, a1, a2, a3, a4;
+        a1 = (u - c * w * FSMC_FABS(w) - d) / m;
+        w2 = w + h2 * a1;
+        a2 = (u - c * w2 * FSMC_FABS(w2) - d) / m;
+        w3 = w + h2 * a2;
+        a3 = (u - c * w3 * FSMC_FABS(w3) - d) / m;
+        w4 = w + h * a3;
+        a4 = (u - c * w4 * FSMC_FABS(w4) - d) / m;
+        x[0] = z + h6 * (w + FSMC_R(2.0) * w2 + FSMC_R(2.0) * w3 + w4);
+        x[1] = w + h6 * (a1 + FSMC_R(2.0) * a2 + FSMC_R(2.0) * a3 + a4);
+        return;
+    }
     xs[2] = x[2];
     fsmc_plant_deriv_ex(plant, dist, tau, t, x, u, held, k1);
     for (i = 0; i < n; ++i) {
