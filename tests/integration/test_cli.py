@@ -193,12 +193,10 @@ def test_run_overwrites_its_own_directory(
 
 
 def test_unavailable_backend_is_a_user_error(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from fuzzysmc import cbackend
-
-    if cbackend.available():
-        pytest.skip("the C backend is built")
+    # Pretend the compiled runtime is missing, whether or not this installation has it.
+    monkeypatch.setenv("FUZZYSMC_CLIB", str(tmp_path / "no-such-libfsmc_sim_shared.so"))
     code, _, err = run(
         ["run", "paper_case1_smc", *SHORT, "--backend", "c", "--out", str(tmp_path / "c")], capsys
     )
