@@ -208,8 +208,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_extension_commands(sub: Any, common: argparse.ArgumentParser) -> None:
     """Subcommands implemented beside the CLI (Monte Carlo studies, the scenario suite)."""
+    from fuzzysmc import suite
     from fuzzysmc.montecarlo import commands
 
+    suite.add_parser(sub, parents=[common])
     before = set(sub.choices)
     commands.add_parsers(sub)
     for name in sorted(set(sub.choices) - before):
