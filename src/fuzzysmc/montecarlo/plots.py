@@ -80,8 +80,15 @@ def plot_report(table: Any, summary: Mapping[str, Any], out_dir: Path) -> list[P
             continue
         lo, hi = float(np.min(allv)), float(np.max(allv))
         bins = np.linspace(lo, hi if hi > lo else lo + 1.0, 31)
-        for c, v in zip(controllers, finite, strict=True):
-            ax.hist(v, bins=bins, histtype="step", linewidth=1.4, label=f"{c} (n={v.size})")
+        for j, (c, v) in enumerate(zip(controllers, finite, strict=True)):
+            ax.hist(
+                v,
+                bins=bins,
+                histtype="step",
+                linewidth=1.4,
+                label=f"{c} (n={v.size})",
+                color=f"C{j % 10}",
+            )
         ax.set_xlabel(f"{m} ({UNITS[m]})")
         ax.set_ylabel("runs")
         legend_ax = legend_ax or ax
@@ -107,7 +114,8 @@ def plot_report(table: Any, summary: Mapping[str, Any], out_dir: Path) -> list[P
             xerr = None
             if lo is not None and hi is not None:
                 xerr = [[e["mean"] - lo], [hi - e["mean"]]]
-            ax.errorbar([e["mean"]], [y], xerr=xerr, fmt="o", capsize=4)
+            # one colour per controller in every panel, even where a metric is undefined
+            ax.errorbar([e["mean"]], [y], xerr=xerr, fmt="o", capsize=4, color=f"C{y % 10}")
         ax.set_yticks(range(len(others)), others)
         ax.set_ylim(-0.7, max(0.7, len(others) - 0.3))
         ax.set_xlabel(f"Δ {m} ({UNITS[m]})")
