@@ -33,7 +33,7 @@ def _batch(name: str, n_runs: int, t_final: float, substeps: int) -> tuple[Any, 
     timing = sc.simulation.timing
     base = _run_spec(sc)
     runs = [replace(base, seed=1 + i) for i in range(n_runs)]
-    arr, noise = cbackend._runs_array(runs, timing)
+    arr, noise, _realism = cbackend._runs_array(runs, timing)  # no extensions: nothing to pass
     cfg = cbackend.controller_config(sc.controller, timing.dt)
     return cfg, arr, noise, timing
 
