@@ -236,7 +236,11 @@ def run(quick: bool) -> Table:
             "centroid over 401 points: other values",
         ),
     ):
-        fn = factory(fis)
+        try:
+            fn = factory(fis)
+        except ImportError as exc:  # installed but missing one of its own dependencies
+            fn = None
+            label = f"{label} ({exc})"
         if fn is None:
             table.notes.append(f"{label}: not installed (pip install '.[bench]').")
             continue

@@ -22,4 +22,5 @@ def test_quick_benchmarks_run_every_part(tmp_path: Path) -> None:
     report = out.read_text(encoding="utf-8")
     for part in ("(a)", "(b)", "(c)", "(d)"):
         assert f"### {part}" in report, part
-    assert "failed" not in report, report[report.find("failed") - 300 :][:600]
+        # a part that raised is reported as "### (x) failed"; optional peers may be absent
+        assert f"### {part} failed" not in report, report[report.find(f"### {part}") :][:600]
