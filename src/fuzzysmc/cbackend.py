@@ -14,10 +14,11 @@ call per step; the GIL is released while C runs) and turns the outputs back into
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -336,8 +337,23 @@ def _runs_array(
     return arr, noise, realism
 
 
+_THREAD_LIMIT: list[int] = []  # innermost thread_limit() value, if any
+
+
+@contextlib.contextmanager
+def thread_limit(n: int) -> Iterator[None]:
+    """Cap the C threads of batches started inside the block at ``n`` (e.g. one per Dask worker,
+    whose process already shares the machine with the other workers)."""
+    _THREAD_LIMIT.append(max(1, int(n)))
+    try:
+        yield
+    finally:
+        _THREAD_LIMIT.pop()
+
+
 def _threads(n_runs: int) -> int:
-    return max(1, min(n_runs, os.cpu_count() or 1, 8))
+    cap = _THREAD_LIMIT[-1] if _THREAD_LIMIT else 8
+    return max(1, min(n_runs, os.cpu_count() or 1, cap))
 
 
 def _check(

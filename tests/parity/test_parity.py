@@ -106,3 +106,20 @@ def test_c_backend_refuses_python_only_features() -> None:
     sc = fuzzysmc.load_scenario("paper_case1_smc")
     assert fuzzysmc.resolve_backend(sc, "auto") == "c"
     assert fuzzysmc.resolve_backend(sc, "python") == "python"
+
+
+def test_thread_limit_caps_batch_threads_and_nests() -> None:
+    """Dask workers cap the C threads of their batches; results do not depend on the count."""
+    assert cbackend._threads(100) >= 1
+    with cbackend.thread_limit(1):
+        assert cbackend._threads(100) == 1
+        with cbackend.thread_limit(2):
+            assert cbackend._threads(100) == min(2, __import__("os").cpu_count() or 1)
+        assert cbackend._threads(100) == 1
+    sc = fuzzysmc.load_scenario("paper_case1_fsmc_all", overrides={"simulation.t_final": 3.0})
+    scs = [sc.with_overrides({"seed": s}) for s in range(4)]
+    with cbackend.thread_limit(1):
+        one = fuzzysmc.simulate_many(scs, backend="c")
+    many = fuzzysmc.simulate_many(scs, backend="c")
+    for a, b in zip(one, many, strict=True):
+        np.testing.assert_array_equal(a.z, b.z)

@@ -143,7 +143,11 @@ def simulate_metrics(
             out[i] = rm
     rest = [i for i in range(len(scenarios)) if out[i] is None]
     if rest:
-        for i, rm in zip(rest, _traced([scenarios[i] for i in rest], backend), strict=True):
+        from fuzzysmc import cbackend
+
+        with cbackend.thread_limit(threads):
+            traced = _traced([scenarios[i] for i in rest], backend)
+        for i, rm in zip(rest, traced, strict=True):
             out[i] = rm
     return [rm for rm in out if rm is not None]
 
