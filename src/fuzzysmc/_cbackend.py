@@ -165,23 +165,22 @@ _REF_KIND = {"step": 0, "smooth_step": 1, "sine": 2}
 _CTRL_KIND = {"smc": 0, "pid": 1, "super_twisting": 2, "integral_smc": 3, "cascaded": 4}
 _EST_KIND = {"none": 0, "difference": 1, "levant": 2, "kalman": 3, "model": 4}
 _ISMC_INIT = {"zero_surface": 0, "zero": 1}
-_EST_KEYS = frozenset(
-    {
-        "kind",
-        "lipschitz",
-        "lambda0",
-        "lambda1",
-        "jerk_psd",
-        "accel_psd",
-        "bias_psd",
-        "noise_std",
-        "init_std_w",
-        "init_std_x2",
-        "m_hat",
-        "c_hat",
-        "d_hat",
-    }
+# Real-valued fields of fsmc_est_cfg_t after ``dt``, in struct order (the estimator's parameters).
+_EST_PARAMS: tuple[str, ...] = (
+    "lipschitz",
+    "lambda0",
+    "lambda1",
+    "jerk_psd",
+    "accel_psd",
+    "bias_psd",
+    "noise_std",
+    "init_std_w",
+    "init_std_x2",
+    "m_hat",
+    "c_hat",
+    "d_hat",
 )
+_EST_KEYS = frozenset({"kind", *_EST_PARAMS})
 _REALISM_KEYS = frozenset(
     {"sensor_noise", "map_x", "map_y", "wave_amp", "wave_omega", "wave_k", "wave_phase", "current"}
 )
@@ -318,25 +317,7 @@ class _Types:
         )
         self.est_cfg = _struct(
             "fsmc_est_cfg_t",
-            [("kind", i32)]
-            + [
-                (n, r)
-                for n in (
-                    "dt",
-                    "lipschitz",
-                    "lambda0",
-                    "lambda1",
-                    "jerk_psd",
-                    "accel_psd",
-                    "bias_psd",
-                    "noise_std",
-                    "init_std_w",
-                    "init_std_x2",
-                    "m_hat",
-                    "c_hat",
-                    "d_hat",
-                )
-            ],
+            [("kind", i32)] + [(n, r) for n in ("dt", *_EST_PARAMS)],
         )
         self.ctrl_cfg = _struct(
             "fsmc_sim_ctrl_cfg_t",
