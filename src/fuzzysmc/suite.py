@@ -700,17 +700,23 @@ def overview_markdown(board: Mapping[str, Any]) -> str:
         head,
         sep,
     ]
-    for c in controllers:
-        row = []
-        for k in keys:
-            r = cells.get((k, c))
-            if r is None:
-                row.append("")
-                continue
-            iae = _fmt(r["metrics"]["iae"]["mean"])
-            tag = f"**({r['rank']})**" if r["rank"] is not None else f"✗ {r['failures']}"
-            row.append(f"{iae} {tag}")
-        lines.append(f"| {c} | " + " | ".join(row) + " |")
+
+    def table(cell: Callable[[Mapping[str, Any]], str]) -> list[str]:
+        out = []
+        for c in controllers:
+            row = [cell(cells[(k, c)]) if (k, c) in cells else "" for k in keys]
+            out.append(f"| {c} | " + " | ".join(row) + " |")
+        return out
+
+    def iae_rank(r: Mapping[str, Any]) -> str:
+        tag = f"**({r['rank']})**" if r["rank"] is not None else f"✗ {r['failures']}"
+        return f"{_fmt(r['metrics']['iae']['mean'])} {tag}"
+
+    def chatter_effort(r: Mapping[str, Any]) -> str:
+        m = r["metrics"]
+        return f"{_fmt(m['chattering']['mean'])} / {_fmt(m['effort']['mean'])}"
+
+    lines += table(iae_rank)
     lines += [
         "",
         "Chattering (N/s, total variation of the command per second) / effort (N s, ∫|u| dt), means:",
@@ -718,17 +724,7 @@ def overview_markdown(board: Mapping[str, Any]) -> str:
         head,
         sep,
     ]
-    for c in controllers:
-        row = []
-        for k in keys:
-            r = cells.get((k, c))
-            if r is None:
-                row.append("")
-                continue
-            row.append(
-                f"{_fmt(r['metrics']['chattering']['mean'])} / {_fmt(r['metrics']['effort']['mean'])}"
-            )
-        lines.append(f"| {c} | " + " | ".join(row) + " |")
+    lines += table(chatter_effort)
     return "\n".join(lines) + "\n"
 
 
