@@ -107,20 +107,24 @@ def _metrics_only_c(scenarios: Sequence[Scenario], threads: int) -> list[RunMetr
         for sc in scenarios
     ]
     metrics = cbackend.simulate_metrics(
-        first.controller, runs, first.simulation.timing, n_threads=threads
+        first.controller,
+        runs,
+        first.simulation.timing,
+        n_threads=threads,
+        estimator=first.estimator,
     )
     return [RunMetrics(m, 0.0) for m in metrics]
 
 
 def _c_metrics_capable(sc: Scenario) -> bool:
     from fuzzysmc import cbackend
+    from fuzzysmc.api import _c_supports
 
-    if not cbackend.available() or sc.estimator.kind != "none" or sc.sensor is not None:
+    if not cbackend.available():
         return False
     if not math.isinf(sc.actuator.thrust_max):
         return False  # the metrics-only batch does not measure the time at the thrust limit yet
-    spec = RunSpec(sc.plant, sc.actuator, sc.disturbance, sc.reference, sc.seed, sensor=None)
-    return not cbackend.unsupported(sc.controller, [spec])
+    return _c_supports(sc)
 
 
 def simulate_metrics(
@@ -139,8 +143,15 @@ def simulate_metrics(
     fast = [i for i, sc in enumerate(scenarios) if _c_metrics_capable(sc)] if backend == "c" else []
     out: list[RunMetrics | None] = [None] * len(scenarios)
     if fast:
-        for i, rm in zip(fast, _metrics_only_c([scenarios[i] for i in fast], threads), strict=True):
-            out[i] = rm
+        from fuzzysmc.api import _group_key
+
+        groups: dict[tuple[object, ...], list[int]] = {}
+        for i in fast:  # runs sharing an estimator (its noise may follow each run's sensor)
+            groups.setdefault(_group_key(scenarios[i]), []).append(i)
+        for idx in groups.values():
+            rows = _metrics_only_c([scenarios[i] for i in idx], threads)
+            for i, rm in zip(idx, rows, strict=True):
+                out[i] = rm
     rest = [i for i in range(len(scenarios)) if out[i] is None]
     if rest:
         from fuzzysmc import cbackend
