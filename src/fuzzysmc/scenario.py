@@ -32,6 +32,7 @@ from fuzzysmc.control.fuzzy_smc import Gating
 from fuzzysmc.control.smc import NominalModel
 from fuzzysmc.control.surface import Switching
 from fuzzysmc.estimators import EstimatorKind
+from fuzzysmc.fuzzy import presets
 from fuzzysmc.plants.actuator import Actuator
 from fuzzysmc.plants.current import Current
 from fuzzysmc.plants.depth import DepthPlant, PayloadDrop
@@ -355,52 +356,25 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
 # Default tuners (the paper's tables; the numbers are our documented choices, docs/assumptions.md)
 # --------------------------------------------------------------------------------------------------
 
-TABLE1 = (  # slope λ, Table 1: rows e_dot, columns e
-    ("N", ("VS", "S", "M")),
-    ("Z", ("S", "M", "L")),
-    ("P", ("M", "L", "VL")),
-)
-TABLE2 = (  # intercept γ, Table 2
-    ("N", ("PL", "PM", "PS")),
-    ("Z", ("PM", "Z", "NM")),
-    ("P", ("NS", "NM", "NL")),
-)
-
-
-def _table_rules(table: tuple[tuple[str, tuple[str, ...]], ...], out: str) -> tuple[str, ...]:
-    return tuple(
-        f"if e is {e_term} and e_dot is {e_dot_term} then {out} is {cell}"
-        for e_dot_term, cols in table
-        for e_term, cell in zip(("N", "Z", "P"), cols, strict=True)
-    )
-
-
+# The paper's rule tables and our default singletons live in fuzzysmc.fuzzy.presets (one source).
 DEFAULT_TUNERS: dict[str, dict[str, Any]] = {
     "slope": {
         "output": "lam",
         "inputs": {"e": 10.0, "e_dot": 2.0},
-        "singletons": {"VS": 0.1, "S": 0.15, "M": 0.2, "L": 0.25, "VL": 0.3},
-        "rules": _table_rules(TABLE1, "lam"),
+        "singletons": dict(presets.SLOPE_SINGLETONS),
+        "rules": tuple(presets.TABLE1_RULES),
     },
     "intercept": {
         "output": "gamma",
         "inputs": {"e": 10.0, "e_dot": 2.0},
-        "singletons": {
-            "NL": -0.5,
-            "NM": -1.0 / 3.0,
-            "NS": -1.0 / 6.0,
-            "Z": 0.0,
-            "PS": 1.0 / 6.0,
-            "PM": 1.0 / 3.0,
-            "PL": 0.5,
-        },
-        "rules": _table_rules(TABLE2, "gamma"),
+        "singletons": dict(presets.INTERCEPT_SINGLETONS),
+        "rules": tuple(presets.TABLE2_RULES),
     },
     "gain": {
         "output": "k",
         "inputs": {"s": 2.0},
-        "singletons": {"S": 10.0, "M": 20.0, "L": 30.0},
-        "rules": ("if s is N then k is S", "if s is Z then k is M", "if s is P then k is L"),
+        "singletons": dict(presets.GAIN_SINGLETONS),
+        "rules": tuple(presets.GAIN_RULES),
     },
 }
 
