@@ -88,7 +88,7 @@ def test_controllers_follow_the_scenario_table() -> None:
         "suite_sensor_10hz", overrides={"controller.lam": 0.3, "controller.nominal.mass": 52.0}
     )
     ctrls = dict(suite.suite_controllers(sc))
-    assert list(ctrls) == [n for n, _, _ in suite.SUITE_CONTROLLERS]
+    assert list(ctrls) == [n for n, _ in suite.SUITE_CONTROLLERS]
     for spec in ctrls.values():
         assert spec.lam == 0.3 and spec.nominal.mass == 52.0
     assert ctrls["smc"].k == 20.0 and ctrls["smc_k30"].k == 30.0

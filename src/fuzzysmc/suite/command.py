@@ -20,8 +20,10 @@ from fuzzysmc.suite.definition import (
     EXIT_OK,
     SUITE_CONTROLLERS,
     SUITE_SCENARIOS,
+    SUITE_VEHICLES,
     SuiteError,
     SuiteInterrupted,
+    scenario_vehicle,
 )
 from fuzzysmc.suite.orchestration import run_suite
 
@@ -66,7 +68,7 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
     """Add the ``suite`` subcommand to an argparse ``subparsers`` object (``kwargs`` go to
     ``subparsers.add_parser``, e.g. ``parents=``); its handler is :func:`run`."""
     keys = ", ".join(k for k, _ in SUITE_SCENARIOS)
-    names = ", ".join(n for n, _, _ in SUITE_CONTROLLERS)
+    names = ", ".join(n for n, _ in SUITE_CONTROLLERS)
     p: argparse.ArgumentParser = subparsers.add_parser(
         "suite",
         help="every controller on the realism scenario suite: Monte Carlo studies and a leaderboard",
@@ -79,6 +81,15 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
             96,
         )
         + "\n\n"
+        + textwrap.fill(
+            f"vehicles: {', '.join(SUITE_VEHICLES)} (the paper's has the first "
+            f"{sum(scenario_vehicle(k) == SUITE_VEHICLES[0] for k, _ in SUITE_SCENARIOS)} "
+            "scenarios; every other vehicle one, its fuzzysmc design output at the default step, the "
+            "other controllers' gains scaled from the designed SMC, docs/suite.md)",
+            96,
+            subsequent_indent="  ",
+        )
+        + "\n"
         + textwrap.fill(f"scenarios: {keys}", 96, subsequent_indent="  ")
         + "\n"
         + textwrap.fill(f"controllers: {names}", 96, subsequent_indent="  "),
@@ -86,7 +97,8 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         "  fuzzysmc suite --runs 200 --out results/suite200\n"
         "  fuzzysmc suite --out results/suite --resume           # after a Ctrl-C\n"
         "  fuzzysmc suite --runs 3 --t-final 10 --scenarios paper_case1,waves "
-        "--controllers smc,pid --out /tmp/s\n\n"
+        "--controllers smc,pid --out /tmp/s\n"
+        "  fuzzysmc suite --vehicles remus100,bluerov2_heavy --out results/suite_vehicles\n\n"
         "exit codes: 0 ok, 2 bad input, 1 internal error, 130 interrupted.\n",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         **kwargs,
@@ -109,6 +121,12 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
     p.add_argument("--scenarios", type=_names, metavar="A,B,...", help="subset of the scenarios")
     p.add_argument(
         "--controllers", type=_names, metavar="A,B,...", help="subset of the controllers"
+    )
+    p.add_argument(
+        "--vehicles",
+        type=_names,
+        metavar="A,B,...",
+        help="only the scenarios of these vehicles (default: every vehicle)",
     )
     where = p.add_mutually_exclusive_group()
     where.add_argument(
@@ -161,6 +179,8 @@ def resume_command(args: argparse.Namespace) -> str:
         parts += ["--scenarios", ",".join(args.scenarios)]
     if args.controllers:
         parts += ["--controllers", ",".join(args.controllers)]
+    if args.vehicles:
+        parts += ["--vehicles", ",".join(args.vehicles)]
     if args.t_final is not None:
         parts += ["--t-final", repr(args.t_final)]
     for o in args.overrides:
@@ -188,6 +208,7 @@ def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None 
                 runs=args.runs,
                 scenarios=args.scenarios,
                 controllers=args.controllers,
+                vehicles=args.vehicles,
                 workers=args.workers,
                 scheduler=args.scheduler,
                 seed=args.seed,

@@ -8,7 +8,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from fuzzysmc import tomlinput
 from fuzzysmc.api import resolve_backend
+from fuzzysmc.design import design
 from fuzzysmc.montecarlo.sampling import make_study
 from fuzzysmc.scenario import (
     ControllerSpec,
@@ -19,7 +21,9 @@ from fuzzysmc.scenario import (
     scenario_from_dict,
     scenario_to_dict,
 )
+from fuzzysmc.scenario.document import apply_overrides
 from fuzzysmc.scenario.montecarlo import MonteCarloSpec
+from fuzzysmc.scenario.specs import CascadedSpec, PIDSpec, SuperTwistingSpec
 
 __all__ = [
     "BASELINE",
@@ -35,11 +39,16 @@ __all__ = [
     "SUITE_CONTROLLERS",
     "SUITE_FORMAT",
     "SUITE_SCENARIOS",
+    "SUITE_VEHICLES",
     "SUITE_VERSION",
     "SuiteError",
     "SuiteInterrupted",
     "SuiteOutcome",
+    "baseline_gains",
+    "load_suite_scenario",
     "make_studies",
+    "scenario_vehicle",
+    "select_by_vehicle",
     "select_names",
     "suite_controllers",
     "suite_definition",
@@ -49,7 +58,14 @@ __all__ = [
 DEFAULT_RUNS = 100
 #: Default root seed (``--seed``), shared by every scenario.
 DEFAULT_SEED = 2024
-#: Suite scenarios: (short key, shipped scenario name), in leaderboard order.
+#: The suite's vehicles (``docs/vehicles.md``), in leaderboard order: the paper's, whose scenarios
+#: are the shipped ``suite_*`` files below, then each shipped vehicle with one scenario built at
+#: run time by ``fuzzysmc design VEHICLE`` (:func:`fuzzysmc.design.design`: its defaults, the
+#: 10 m step and ``fsmc_all``); that scenario's key is the vehicle's name.
+SUITE_VEHICLES: tuple[str, ...] = ("paper", "remus100", "bluerov2_heavy")
+_DESIGNED = "fuzzysmc design "  # the source of a designed scenario: this and the vehicle
+#: Suite scenarios: (short key, shipped scenario name or ``fuzzysmc design VEHICLE``), in
+#: leaderboard order.
 SUITE_SCENARIOS: tuple[tuple[str, str], ...] = (
     ("paper_case1", "suite_paper_case1"),
     ("paper_case2", "suite_paper_case2"),
@@ -58,28 +74,32 @@ SUITE_SCENARIOS: tuple[tuple[str, str], ...] = (
     ("waves", "suite_waves"),
     ("current", "suite_current"),
     ("payload_drop", "suite_payload_drop"),
+    *((v, f"{_DESIGNED}{v}") for v in SUITE_VEHICLES[1:]),
 )
-#: Suite controllers: (name, description, the [controller] keys that differ from the scenario's).
-SUITE_CONTROLLERS: tuple[tuple[str, str, dict[str, Any]], ...] = (
-    ("smc", "conventional SMC, Eq. (12), K = 20 N", {"kind": "smc", "k": 20.0}),
+#: Suite controllers: (name, description); :func:`suite_controllers` derives each from the
+#: scenario's ``[controller]`` table (its design point).
+SUITE_CONTROLLERS: tuple[tuple[str, str], ...] = (
+    ("smc", "conventional SMC, Eq. (12), the scenario's K (20 N on the paper vehicle)"),
     (
         "smc_k30",
-        "conventional SMC, K = 30 N (the gain tuner's largest output)",
-        {"kind": "smc", "k": 30.0},
+        "conventional SMC, K = the gain tuner's largest singleton (30 N on the paper vehicle)",
     ),
-    ("fsmc_slope", "SMC with the slope tuner (Table 1)", {"kind": "fsmc", "slope": {}}),
-    ("fsmc_intercept", "SMC with the intercept tuner (Table 2)", {"kind": "fsmc", "intercept": {}}),
-    ("fsmc_gain", "SMC with the hitting-gain tuner (Section 4)", {"kind": "fsmc", "gain": {}}),
+    ("fsmc_slope", "SMC with the slope tuner (Table 1, or the designed one)"),
+    ("fsmc_intercept", "SMC with the intercept tuner (Table 2, or the designed one)"),
+    ("fsmc_gain", "SMC with the hitting-gain tuner (Section 4, or the designed one)"),
+    ("fsmc_all", "SMC with all three tuners"),
+    ("pid", "PID (kp 100, ki 10, kd 200 on the paper vehicle; scaled to m_hat, lam)"),
     (
-        "fsmc_all",
-        "SMC with all three tuners",
-        {"kind": "fsmc", "slope": {}, "intercept": {}, "gain": {}},
+        "super_twisting",
+        "super-twisting SMC (k1 47.4, k2 22 on the paper vehicle; Levant's rule, scaled)",
     ),
-    ("pid", "PID (kp 100, ki 10, kd 200)", {"kind": "pid"}),
-    ("super_twisting", "super-twisting SMC (k1 47.4, k2 22)", {"kind": "super_twisting"}),
-    ("integral_smc", "integral SMC (Utkin-Shi), K = 20 N", {"kind": "integral_smc", "k": 20.0}),
-    ("cascaded", "cascaded depth hold: P on depth, PI on heave rate", {"kind": "cascaded"}),
+    ("integral_smc", "integral SMC (Utkin-Shi), the scenario's K (20 N on the paper vehicle)"),
+    ("cascaded", "cascaded depth hold: P on depth, PI on heave rate (scaled to m_hat, lam, dz)"),
 )
+#: The paper's design point, where the hand-picked PID, super-twisting and cascaded gains (the
+#: defaults of their ``[controller.*]`` tables) were chosen: slope (1/s), hitting gain (N), nominal
+#: mass (kg) and step (m); :func:`baseline_gains` scales them from it.
+PAPER_POINT: tuple[float, float, float, float] = (0.2, 20.0, 50.0, 10.0)
 BASELINE = "smc"
 #: Metrics of the leaderboard, with their units.
 LEADERBOARD_METRICS: tuple[tuple[str, str], ...] = (
@@ -150,26 +170,132 @@ def select_names(
     return out, problems
 
 
+def baseline_gains(controller: ControllerSpec, step: float) -> dict[str, dict[str, float]]:
+    """The PID, super-twisting and cascaded gains at the design point of ``controller`` (its slope
+    ``lam``, hitting gain ``k`` and nominal mass) and a manoeuvre of ``step`` metres.
+
+    Each hand-picked gain (the paper vehicle's, chosen at :data:`PAPER_POINT`) keeps its design
+    rule: with ``r_lam = lam / 0.2``, ``r_k = k / 20``, ``r_m = m_hat / 50`` and ``r_z = step / 10``
+    (1 when ``step`` is 0),
+
+    * PID: ``kp ~ m_hat lam^2``, ``ki ~ m_hat lam^3``, ``kd ~ m_hat lam`` (the closed-loop poles
+      of ``m_hat z'' = u`` move with ``lam``);
+    * super-twisting: Levant's ``k1 = 1.5 sqrt(C) m_hat``, ``k2 = 1.1 C m_hat`` with the
+      perturbation rate ``C = 5 lam K / m_hat`` (the paper's 0.4 m/s^3): ``k1 ~ sqrt(lam K m_hat)``,
+      ``k2 ~ lam K``;
+    * cascaded: inner PI poles at ``omega = 10 lam`` (``kp_rate = 2 omega m_hat``, ``ki_rate =
+      omega^2 m_hat``), the outer loop ``kp_depth = omega / 4``, ``rate_max`` a quarter of the
+      sliding speed ``lam step``.
+
+    At the paper's point every factor is exactly 1: the gains are the defaults.
+
+    Examples
+    --------
+    >>> g = baseline_gains(ControllerSpec(), 10.0)
+    >>> g["pid"]["kp"], g["super_twisting"]["k1"], g["cascaded"]["rate_max"]
+    (100.0, 47.4, 0.5)
+    """
+    lam0, k0, m0, z0 = PAPER_POINT
+    rl, rk, rm = controller.lam / lam0, controller.k / k0, controller.nominal.mass / m0
+    rz = step / z0 if step > 0.0 else 1.0
+    pid, st, cas = PIDSpec(), SuperTwistingSpec(), CascadedSpec()
+    return {
+        "pid": {
+            "kp": pid.kp * rm * rl * rl,
+            "ki": pid.ki * rm * rl * rl * rl,
+            "kd": pid.kd * rm * rl,
+        },
+        "super_twisting": {"k1": st.k1 * math.sqrt(rl * rk * rm), "k2": st.k2 * rl * rk},
+        "cascaded": {
+            "kp_depth": cas.kp_depth * rl,
+            "kp_rate": cas.kp_rate * rm * rl,
+            "ki_rate": cas.ki_rate * rm * rl * rl,
+            "rate_max": cas.rate_max * rl * rz,
+        },
+    }
+
+
+def _controller_keys(
+    scenario: Scenario, data: Mapping[str, Any], common: Mapping[str, Any]
+) -> dict[str, dict[str, Any]]:
+    """The ``[controller]`` keys of each suite controller besides the ``common`` ones."""
+    ctrl = data["controller"]
+    tuners = {t: dict(ctrl.get(t) or {}) for t in ("slope", "intercept", "gain")}
+    with_gain = {**common, "kind": "fsmc", "gain": tuners["gain"]}
+    gain = scenario_from_dict({**data, "controller": with_gain}, scenario.name).controller.gain
+    assert gain is not None
+    k_largest = max(v for _, v in gain.singletons)
+    g = baseline_gains(scenario.controller, scenario.reference.scale)
+    smc: dict[str, Any] = {"kind": "smc"}
+    return {
+        "smc": smc,
+        "smc_k30": {**smc, "k": k_largest},
+        "fsmc_slope": {**smc, "kind": "fsmc", "slope": tuners["slope"]},
+        "fsmc_intercept": {**smc, "kind": "fsmc", "intercept": tuners["intercept"]},
+        "fsmc_gain": {**smc, "kind": "fsmc", "gain": tuners["gain"]},
+        "fsmc_all": {"kind": "fsmc", **tuners},
+        "pid": {**smc, "kind": "pid", "pid": g["pid"]},
+        "super_twisting": {**smc, "kind": "super_twisting", "super_twisting": g["super_twisting"]},
+        "integral_smc": {**smc, "kind": "integral_smc"},
+        "cascaded": {**smc, "kind": "cascaded", "cascaded": g["cascaded"]},
+    }
+
+
 def suite_controllers(
     scenario: Scenario, names: Sequence[str] | None = None
 ) -> tuple[tuple[str, ControllerSpec], ...]:
-    """The suite's controllers for ``scenario``, each built from the scenario's own ``[controller]``
-    table (``lam``, ``phi``, ``eta``, ``switching``, ``error``, ``gating``, nominal model) with the
-    suite's kind, gain and tuners, and validated like a scenario file."""
-    data = scenario_to_dict(replace(scenario, montecarlo=None))
+    """The suite's controllers for ``scenario``, each derived from the scenario's own
+    ``[controller]`` table — its design point — and validated like a scenario file.
+
+    Every controller keeps the table's ``lam``, ``phi``, ``eta``, ``switching``, ``error``,
+    ``gating`` and nominal model; ``smc`` and ``integral_smc`` its ``k``; ``smc_k30`` the largest
+    singleton of its gain tuner; the fuzzy variants its tuner tables (the paper's Tables 1, 2 and
+    Section 4 where it has none); PID, super-twisting and cascaded the :func:`baseline_gains` of
+    its ``lam``, ``k``, nominal mass and the reference's step. On the paper's suite scenarios
+    (``lam = 0.2``, ``k = 20``, 50 kg, 10 m, no tuner tables) these are the paper vehicle's
+    hand-picked controllers; on a designed vehicle scenario, the design's."""
+    data = scenario_to_dict(replace(scenario, montecarlo=None, tune=None))
     common = {k: data["controller"][k] for k in _COMMON_KEYS}
+    keys = _controller_keys(scenario, data, common)
     out = []
-    for name, _, keys in SUITE_CONTROLLERS:
+    for name, _ in SUITE_CONTROLLERS:
         if names is not None and name not in names:
             continue
-        sc = scenario_from_dict(
-            {**data, "controller": {**common, **keys}}, source=f"{scenario.name} ({name})"
-        )
+        ctrl = {**common, **keys[name]}
+        sc = scenario_from_dict({**data, "controller": ctrl}, source=f"{scenario.name} ({name})")
         out.append((name, sc.controller))
     if names is not None:
         order = {n: i for i, n in enumerate(names)}
         out.sort(key=lambda item: order[item[0]])
     return tuple(out)
+
+
+def scenario_vehicle(key: str) -> str:
+    """The vehicle of suite scenario ``key``: a designed scenario's vehicle, else ``"paper"``."""
+    source = dict(SUITE_SCENARIOS).get(key, "")
+    return source[len(_DESIGNED) :] if source.startswith(_DESIGNED) else SUITE_VEHICLES[0]
+
+
+def load_suite_scenario(key: str, overrides: Mapping[str, Any] | None = None) -> Scenario:
+    """Suite scenario ``key`` (see :data:`SUITE_SCENARIOS`) with ``overrides`` (dotted keys) applied
+    before validation: a shipped file, or for a vehicle the scenario ``fuzzysmc design VEHICLE``
+    writes, built now (named ``suite_<vehicle>``).
+
+    Raises
+    ------
+    ScenarioError
+        A bad override (naming the key), or an unknown key.
+    """
+    source = dict(SUITE_SCENARIOS).get(key)
+    if source is None:
+        raise ScenarioError([f"unknown suite scenario {key!r}"])
+    if not source.startswith(_DESIGNED):
+        return load_scenario(source, overrides=overrides or None, allow_unused=True)
+    vehicle = scenario_vehicle(key)
+    data = tomlinput.loads(design(vehicle, name=f"suite_{vehicle}").text)
+    if overrides:
+        data = apply_overrides(data, overrides, source=source)
+    return scenario_from_dict(data, source)
 
 
 def _study_backend(
@@ -189,6 +315,22 @@ def _chunk_size(n_steps: int, runs: int) -> int:
     return max(1, min(max(1, 4_000_000 // max(1, n_steps)), math.ceil(runs / 2)))
 
 
+def select_by_vehicle(
+    keys: Sequence[str], vehicles: Sequence[str] | None
+) -> tuple[list[str], list[str]]:
+    """The scenario ``keys`` whose vehicle is one of ``vehicles`` (all when ``None``), and the
+    problem when none is left."""
+    if vehicles is None:
+        return list(keys), []
+    out = [k for k in keys if scenario_vehicle(k) in vehicles]
+    if out or not keys:
+        return out, []
+    return out, [
+        f"--vehicles: none of the chosen scenarios ({', '.join(keys)}) is of vehicle "
+        f"{', '.join(vehicles)}"
+    ]
+
+
 def make_studies(
     runs: int,
     seed: int,
@@ -198,14 +340,17 @@ def make_studies(
     overrides: Sequence[str],
     backend: str,
     chunk_size: int | None,
+    vehicles: Sequence[str] | None = None,
 ) -> list[tuple[str, Any]]:
     keys = [k for k, _ in SUITE_SCENARIOS]
     files = dict(SUITE_SCENARIOS)
     aliases = {name: key for key, name in SUITE_SCENARIOS}
     chosen_s, problems = select_names("scenarios", scenarios, keys, aliases)
-    chosen_c, p2 = select_names(
-        "controllers", controllers, [n for n, _, _ in SUITE_CONTROLLERS], {}
-    )
+    chosen_v, p1 = select_names("vehicles", vehicles, SUITE_VEHICLES, {})
+    problems += p1
+    chosen_s, p1 = select_by_vehicle(chosen_s, chosen_v if vehicles else None)
+    problems += p1
+    chosen_c, p2 = select_names("controllers", controllers, [n for n, _ in SUITE_CONTROLLERS], {})
     problems += p2
     if runs < 1:
         problems.append(f"--runs: must be >= 1, got {runs}")
@@ -232,7 +377,7 @@ def make_studies(
     out = []
     for key in chosen_s:
         try:
-            sc = load_scenario(files[key], overrides=parsed or None, allow_unused=True)
+            sc = load_suite_scenario(key, parsed)
             ctrls = suite_controllers(sc, chosen_c)
             spec = sc.montecarlo or MonteCarloSpec()
             baseline = BASELINE if BASELINE in chosen_c else chosen_c[0]

@@ -19,6 +19,7 @@ from fuzzysmc.suite.definition import (
     LEADERBOARD_METRICS,
     SUITE_CONTROLLERS,
     SUITE_VERSION,
+    scenario_vehicle,
 )
 
 __all__ = [
@@ -45,7 +46,7 @@ def build_leaderboard(out_dir: str | os.PathLike[str], scenarios: Sequence[str])
     """The leaderboard (the content of ``leaderboard.json``) from the finished studies of a suite
     directory: ``studies/<key>/results.parquet`` and ``summary.json``."""
     out = Path(out_dir)
-    descriptions = {n: d for n, d, _ in SUITE_CONTROLLERS}
+    descriptions = dict(SUITE_CONTROLLERS)
     entries: list[dict[str, Any]] = []
     scen_info: dict[str, Any] = {}
     boot: dict[str, Any] = {}
@@ -59,6 +60,7 @@ def build_leaderboard(out_dir: str | os.PathLike[str], scenarios: Sequence[str])
         resamples, conf = int(boot["resamples"]), float(boot["confidence"])
         baseline = study["baseline"]
         scen_info[key] = {
+            "vehicle": scenario_vehicle(key),
             "scenario": study["scenario"]["name"],
             "description": study["scenario"]["description"],
             "runs": study["runs"],
@@ -100,6 +102,7 @@ def build_leaderboard(out_dir: str | os.PathLike[str], scenarios: Sequence[str])
             rows.append(
                 {
                     "scenario": key,
+                    "vehicle": scen_info[key]["vehicle"],
                     "controller": c,
                     "description": descriptions.get(c, c),
                     "runs": s["runs"],

@@ -127,6 +127,7 @@ def run_suite(
     chunk_size: int | None = None,
     plots: bool = True,
     progress_stream: TextIO | None = None,
+    vehicles: Sequence[str] | None = None,
 ) -> SuiteOutcome:
     """Run the scenario suite into ``out_dir`` and write the leaderboard.
 
@@ -139,6 +140,8 @@ def run_suite(
     scenarios, controllers
         Subsets, by short key (``paper_case1``, ..., or the scenario name ``suite_waves``) and
         controller name (:data:`SUITE_CONTROLLERS`), in this order; default: all.
+    vehicles
+        Only the scenarios of these vehicles (:data:`SUITE_VEHICLES`); default: every vehicle.
     workers, scheduler
         As :func:`fuzzysmc.montecarlo.run_study`: local Dask workers (default one per CPU; ``0`` =
         in this process) or an existing cluster's address. A local cluster is started once.
@@ -169,7 +172,7 @@ def run_suite(
         raise SuiteError(f"--workers: must be >= 0, got {workers}")
     out = Path(out_dir)
     studies = make_studies(
-        runs, seed, scenarios, controllers, t_final, overrides, backend, chunk_size
+        runs, seed, scenarios, controllers, t_final, overrides, backend, chunk_size, vehicles
     )
     definition = suite_definition(studies, t_final, overrides)
     open_suite_dir(out, definition, resume)

@@ -10,7 +10,12 @@ from typing import Any
 from fuzzysmc.montecarlo.store import write_atomic
 from fuzzysmc.montecarlo.summary import strict_json
 from fuzzysmc.suite.plots import plot_heatmap, plot_tradeoff
-from fuzzysmc.suite.rendering import leaderboard_csv, leaderboard_markdown, overview_markdown
+from fuzzysmc.suite.rendering import (
+    durations,
+    leaderboard_csv,
+    leaderboard_markdown,
+    overview_markdown,
+)
 
 __all__ = ["write_outputs"]
 
@@ -25,7 +30,7 @@ def _index_markdown(board: Mapping[str, Any], plots: bool) -> str:
         "# Scenario suite",
         "",
         f"{len(board['scenarios'])} scenarios × {len(board['controllers'])} controllers, "
-        f"{sc0['runs']} runs each ({sc0['t_final']:g} s). Written by `fuzzysmc suite` "
+        f"{sc0['runs']} runs each ({durations(board)}). Written by `fuzzysmc suite` "
         "(docs/suite.md).",
         "",
         "* `leaderboard.md`, `leaderboard.csv`, `leaderboard.json`: the leaderboard",
@@ -53,7 +58,8 @@ def _index_markdown(board: Mapping[str, Any], plots: bool) -> str:
     lines += ["## Studies", ""]
     for key, info in board["scenarios"].items():
         lines.append(
-            f"* [{key}]({info['study_dir']}/summary.md) — `{info['scenario']}`, backend "
+            f"* [{key}]({info['study_dir']}/summary.md) — vehicle {info['vehicle']}, "
+            f"`{info['scenario']}`, {info['t_final']:g} s, backend "
             f"{info['backend']}: {info['description']}"
         )
     return "\n".join(lines) + "\n"

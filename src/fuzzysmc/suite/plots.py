@@ -55,16 +55,38 @@ def plot_heatmap(board: Mapping[str, Any], path: Path) -> None:
             ax.text(j, i, text + rank, ha="center", va="center", fontsize=7.5, color=colour)
     ax.set_xticks(range(len(keys)), keys, rotation=25, ha="right")
     ax.set_yticks(range(len(controllers)), controllers)
+    _vehicle_groups(ax, [board["scenarios"][k]["vehicle"] for k in keys])
     cb = fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02)
     cb.set_label("IAE − SMC's, % of SMC's mean IAE (clipped at ±100 %)")
     ax.set_title(
-        "mean IAE difference to SMC (K = 20 N), paired run by run; #n = rank on IAE, "
-        "✗ = failed runs / runs\n(intervals in leaderboard.md)",
+        "mean IAE difference to SMC (the scenario's K), paired run by run; #n = rank on IAE, "
+        "✗ = failed runs / runs\n(intervals in leaderboard.md; bold above: the vehicle)",
         fontsize=10,
+        pad=16,
     )
     fig.tight_layout()
     save_figure(fig, path)
     plt.close(fig)
+
+
+def _vehicle_groups(ax: Any, vehicles: list[str]) -> None:
+    """Label the heat map's columns by vehicle (bold, above the map) and separate the groups."""
+    start = 0
+    for j in range(1, len(vehicles) + 1):
+        if j < len(vehicles) and vehicles[j] == vehicles[start]:
+            continue
+        if j < len(vehicles):
+            ax.axvline(j - 0.5, color="black", lw=2.0)
+        ax.text(
+            (start + j - 1) / 2.0,
+            -0.62,
+            vehicles[start],
+            ha="center",
+            va="bottom",
+            fontsize=8.5,
+            fontweight="bold",
+        )
+        start = j
 
 
 _MARKERS = "osD^vP*Xhp<>"
@@ -124,7 +146,8 @@ def plot_tradeoff(board: Mapping[str, Any], metric: str, path: Path) -> None:
         if ys and min(ys) > 0.0 and max(ys) > 8.0 * min(ys):
             ax.set_yscale("log")
             _plain_log_ticks(ax.yaxis)
-        ax.set_title(k, fontsize=10)
+        vehicle = board["scenarios"][k]["vehicle"]
+        ax.set_title(k if k == vehicle else f"{k} (vehicle {vehicle})", fontsize=10)
         ax.set_xlabel("IAE (m s)" + (", log" if ax.get_xscale() == "log" else ""))
         ax.set_ylabel(f"{metric} ({unit}" + (", log)" if ax.get_yscale() == "log" else ")"))
         ax.grid(True, alpha=0.3, which="both")

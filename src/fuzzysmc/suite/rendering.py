@@ -13,6 +13,7 @@ from fuzzysmc.suite.definition import LEADERBOARD_METRICS
 __all__ = [
     "CSV_FIELDS",
     "csv_num",
+    "durations",
     "fmt",
     "leaderboard_csv",
     "leaderboard_markdown",
@@ -93,16 +94,24 @@ def overview_markdown(board: Mapping[str, Any]) -> str:
         m = r["metrics"]
         return f"{fmt(m['chattering']['mean'])} / {fmt(m['effort']['mean'])}"
 
-    lines += table(iae_rank)
+    vehicles = "| *vehicle* | " + " | ".join(board["scenarios"][k]["vehicle"] for k in keys) + " |"
+    lines += [vehicles, *table(iae_rank)]
     lines += [
         "",
         "Chattering (N/s, total variation of the command per second) / effort (N s, ∫|u| dt), means:",
         "",
         head,
         sep,
+        vehicles,
     ]
     lines += table(chatter_effort)
     return "\n".join(lines) + "\n"
+
+
+def durations(board: Mapping[str, Any]) -> str:
+    """The runs' horizon: ``60 s each``, or its range when the scenarios differ."""
+    t = sorted({float(info["t_final"]) for info in board["scenarios"].values()})
+    return f"{t[0]:g} s each" if len(t) == 1 else f"{t[0]:g}-{t[-1]:g} s, per scenario below"
 
 
 def leaderboard_markdown(board: Mapping[str, Any]) -> str:
@@ -112,7 +121,7 @@ def leaderboard_markdown(board: Mapping[str, Any]) -> str:
     lines = [
         "# Scenario suite leaderboard",
         "",
-        f"{sc0['runs']} sampled runs per scenario ({sc0['t_final']:g} s each), every controller on "
+        f"{sc0['runs']} sampled runs per scenario ({durations(board)}), every controller on "
         f"the same runs. Cells: mean over the runs that did not diverge, [{conf} BCa bootstrap "
         "interval of the mean]. Rank: "
         + board["rank"]
@@ -133,7 +142,8 @@ def leaderboard_markdown(board: Mapping[str, Any]) -> str:
         lines += [
             f"## {key}",
             "",
-            f"`{info['scenario']}`: {info['description']}. Backend {info['backend']}; "
+            f"Vehicle `{info['vehicle']}`. `{info['scenario']}`: {info['description']}. "
+            f"Runs of {info['t_final']:g} s, backend {info['backend']}; "
             f"details in [{info['study_dir']}/summary.md]({info['study_dir']}/summary.md).",
             "",
             "| rank | controller | failures | "
@@ -167,6 +177,7 @@ def leaderboard_markdown(board: Mapping[str, Any]) -> str:
 CSV_FIELDS: tuple[str, ...] = (
     "scenario",
     "scenario_name",
+    "vehicle",
     "controller",
     "rank",
     "runs",
@@ -195,6 +206,7 @@ def leaderboard_csv(board: Mapping[str, Any]) -> str:
         vals: list[Any] = [
             r["scenario"],
             board["scenarios"][r["scenario"]]["scenario"],
+            r["vehicle"],
             r["controller"],
             r["rank"],
             r["runs"],
