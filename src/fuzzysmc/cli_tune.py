@@ -121,14 +121,26 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "tune-suite",
         help="tune every controller kind on every suite scenario: a tuned leaderboard",
         description="Every controller kind tuned with the same budget, samples and constraints on "
-        "each suite scenario; a tuned leaderboard beside the hand-picked one with bootstrap "
-        "intervals on the validation runs, and Pareto figures with every controller's front.",
+        "each suite scenario and each vehicle; a tuned leaderboard beside the hand-picked one with "
+        "bootstrap intervals on the validation runs, and Pareto figures with every controller's "
+        "front. A constraint limit may be a multiple of the scenario's full thrust "
+        "('u_peak <= thrust', 'chattering <= 0.5*thrust'): its thrust limit, or 400 N for an ideal "
+        "thruster.",
+        epilog="example:\n"
+        "  fuzzysmc tune-suite --vehicles remus100,bluerov2_heavy --budget 200 "
+        "--constraint 'chattering <= 0.5*thrust' --constraint 'diverged == 0' --out runs/ts\n",
         formatter_class=_formatter,
         parents=list(parents),
     )
     q.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
     q.add_argument("--scenarios", default=None, metavar="A,B", help="suite scenario keys")
     q.add_argument("--controllers", default=None, metavar="A,B", help="controller kinds")
+    q.add_argument(
+        "--vehicles",
+        default=None,
+        metavar="A,B",
+        help="vehicles (paper, remus100, bluerov2_heavy): only their suite scenarios",
+    )
     _common(q)
     q.set_defaults(func=cmd_tune_suite)
 
@@ -222,6 +234,7 @@ def cmd_tune_suite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             args.out,
             scenarios=args.scenarios.split(",") if args.scenarios else None,
             kinds=args.controllers.split(",") if args.controllers else None,
+            vehicles=args.vehicles.split(",") if args.vehicles else None,
             budget=args.budget or 100,
             samples=args.samples,
             validation=args.validation,

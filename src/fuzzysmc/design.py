@@ -39,12 +39,13 @@ from fuzzysmc.scenario import Scenario, parse_scenario
 from fuzzysmc.theorem import check_gain
 from fuzzysmc.vehicles import Vehicle, load_vehicle
 
-__all__ = ["CONTROLLERS", "Design", "DesignError", "design"]
+__all__ = ["CONTROLLERS", "PAPER_STEP_THRUST", "Design", "DesignError", "design"]
 
 SPEED_FRACTION = 0.7  # of the terminal speed at full thrust
 GAIN_FACTOR = 1.5  # K over the Theorem 1 bound
 DISTURBANCE_FRACTION = 0.0125  # noise std over the full thrust
 PAPER_LAM_MAX = 0.3  # 1/s, the paper's largest slope singleton
+PAPER_STEP_THRUST = 400.0  # N, the paper's 10 m step thrust: the full thrust of an ideal thruster
 CONTROLLERS = ("smc", "fsmc_slope", "fsmc_intercept", "fsmc_gain", "fsmc_all")
 
 
@@ -111,7 +112,7 @@ def design(
     lam_max = PAPER_LAM_MAX if ideal else SPEED_FRACTION * w_t / step
     lam = lam_max * 2.0 / 3.0
     w_s = lam * step  # m/s, nominal sliding speed
-    full = 400.0 if ideal else down  # N, the paper's step thrust for an ideal thruster
+    full = PAPER_STEP_THRUST if ideal else down  # N
     sigma = DISTURBANCE_FRACTION * full
     eta = 0.05  # m/s², the default sliding margin (controller.eta)
     k_req = 3.0 * sigma + v.mass * eta

@@ -1,9 +1,14 @@
 """``tune-suite``: every controller kind tuned with the same budget, samples and constraints on
-each suite scenario, and the tuned leaderboard beside the hand-picked one.
+each suite scenario and each shipped vehicle, and the tuned leaderboard beside the hand-picked one.
 
-Loops: scenario × controller kind (a vehicle axis is one more loop around the scenario once
-scenarios can pick a vehicle). Each cell is a :func:`fuzzysmc.tune.tune` directory
-``DIR/<scenario>/<kind>/`` (resumable). The leaderboard compares, on the validation runs (the same
+Loops: vehicle (:data:`fuzzysmc.suite.definition.SUITE_VEHICLES`) × that vehicle's suite scenarios
+× controller kind. Each cell is a :func:`fuzzysmc.tune.tune` directory
+``DIR/<vehicle>/<scenario>/<kind>/`` (resumable). Constraints are the same on every cell, with one
+per-vehicle unit: a limit written as a multiple of ``thrust`` (``u_peak <= thrust``,
+``chattering <= 0.5*thrust``) is that multiple of the scenario's full thrust — its
+``actuator.thrust_max`` (the vehicle file's larger thrust limit), or for an ideal thruster the
+paper's 400 N step thrust (:data:`fuzzysmc.design.PAPER_STEP_THRUST`); the resolved constraints of
+every cell are in the leaderboard. The leaderboard compares, on the validation runs (the same
 held-out runs for every controller of a scenario), the mean of the first objective's metric of
 the tuned and the hand-picked controller with 95 % BCa bootstrap intervals
 (:func:`fuzzysmc.stats.mean_ci`), and the paired difference of tuned fsmc minus tuned smc
@@ -12,28 +17,69 @@ the tuned and the hand-picked controller with 95 % BCa bootstrap intervals
 
 from __future__ import annotations
 
+import math
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
 
+from fuzzysmc.design import PAPER_STEP_THRUST
 from fuzzysmc.jsonio import json_text
 from fuzzysmc.montecarlo.plots import pyplot, save_figure
 from fuzzysmc.montecarlo.store import write_atomic
-from fuzzysmc.scenario import ScenarioError, load_scenario
+from fuzzysmc.scenario import Scenario, ScenarioError
 from fuzzysmc.scenario.tunespace import TUNE_KINDS
 from fuzzysmc.stats import mean_ci, paired_mean_difference_ci
-from fuzzysmc.suite.definition import SUITE_SCENARIOS
+from fuzzysmc.suite.definition import (
+    SUITE_SCENARIOS,
+    SUITE_VEHICLES,
+    load_suite_scenario,
+    scenario_vehicle,
+    select_by_vehicle,
+)
 from fuzzysmc.tune import make_problem, tune
 from fuzzysmc.tune.engine import open_cluster
 from fuzzysmc.tune.report import front_metrics
 from fuzzysmc.tune.selection import pareto_front
 
-__all__ = ["run_tune_suite"]
+__all__ = ["full_thrust", "resolve_constraints", "run_tune_suite"]
 
 _RESAMPLES = 2000
+_THRUST = re.compile(r"^(?P<lhs>.*?)(?P<factor>[-+0-9.eE]+)?\s*\*?\s*thrust\s*$")
+
+
+def full_thrust(scenario: Scenario) -> float:
+    """The scenario's full thrust (N): ``actuator.thrust_max``, or the paper's 400 N step thrust
+    for an ideal thruster."""
+    t = scenario.actuator.thrust_max
+    return t if math.isfinite(t) else PAPER_STEP_THRUST
+
+
+def resolve_constraints(texts: Sequence[str], scenario: Scenario) -> list[str]:
+    """``texts`` with every limit written in units of ``thrust`` made a number of newtons.
+
+    Examples
+    --------
+    >>> from fuzzysmc.scenario import load_scenario
+    >>> sc = load_scenario("suite_realistic_thrust")
+    >>> resolve_constraints(["u_peak <= thrust", "chattering <= 0.5*thrust", "diverged == 0"], sc)
+    ['u_peak <= 100', 'chattering <= 50', 'diverged == 0']
+    """
+    out = []
+    for text in texts:
+        m = _THRUST.match(text)
+        if m is None:
+            out.append(text)
+            continue
+        try:
+            factor = float(m.group("factor") or 1.0)
+        except ValueError:
+            raise ScenarioError([f"--constraint: bad multiple of thrust in {text!r}"]) from None
+        out.append(f"{m.group('lhs').rstrip()} {factor * full_thrust(scenario):.6g}")
+    return out
 
 
 def _pairs(values: Sequence[float]) -> str:
@@ -45,6 +91,7 @@ def run_tune_suite(
     *,
     scenarios: Sequence[str] | None = None,
     kinds: Sequence[str] | None = None,
+    vehicles: Sequence[str] | None = None,
     budget: int = 100,
     samples: int | None = None,
     validation: int | None = None,
@@ -59,7 +106,7 @@ def run_tune_suite(
     backend: str | None = None,
     progress_stream: TextIO | None = None,
 ) -> Path:
-    """Tune every kind on every scenario; returns the path of ``leaderboard.md``."""
+    """Tune every kind on every scenario of every vehicle; returns the path of ``leaderboard.md``."""
     keys = dict(SUITE_SCENARIOS)
     chosen = list(scenarios) if scenarios else list(keys)
     kinds = list(kinds) if kinds else list(TUNE_KINDS)
@@ -67,12 +114,22 @@ def run_tune_suite(
         f"--scenarios: unknown {s!r} (known: {', '.join(keys)})" for s in chosen if s not in keys
     ]
     problems += [
+        f"--vehicles: unknown vehicle {v!r} (known: {', '.join(SUITE_VEHICLES)})"
+        for v in vehicles or ()
+        if v not in SUITE_VEHICLES
+    ]
+    problems += [
         f"--controllers: unknown kind {k!r} (known: {', '.join(TUNE_KINDS)})"
         for k in kinds
         if k not in TUNE_KINDS
     ]
+    if not problems:
+        chosen, more = select_by_vehicle(chosen, vehicles)
+        problems += more
     if problems:
         raise ScenarioError(problems)
+    order = {v: i for i, v in enumerate(vehicles or SUITE_VEHICLES)}
+    chosen.sort(key=lambda k: order[scenario_vehicle(k)])  # vehicle, then scenario order
     root = Path(out_dir)
     root.mkdir(parents=True, exist_ok=True)
     client = cluster = None
@@ -82,7 +139,6 @@ def run_tune_suite(
         return _run_cells(
             root,
             chosen,
-            keys,
             kinds,
             client,
             budget=budget,
@@ -107,7 +163,6 @@ def run_tune_suite(
 def _run_cells(
     root: Path,
     chosen: list[str],
-    keys: dict[str, str],
     kinds: list[str],
     client: Any,
     *,
@@ -125,8 +180,18 @@ def _run_cells(
 ) -> Path:
     rows: list[dict[str, Any]] = []
     fronts: dict[str, dict[str, Any]] = {}
-    for key in chosen:  # (the vehicle axis would be one more loop here)
-        sc = load_scenario(keys[key])
+    sources = dict(SUITE_SCENARIOS)
+    scen_info: dict[str, Any] = {}
+    for key in chosen:  # vehicle by vehicle (chosen is in vehicle order), scenario by scenario
+        vehicle = scenario_vehicle(key)
+        sc = load_suite_scenario(key)
+        resolved = resolve_constraints(constraints, sc)
+        scen_info[key] = {
+            "vehicle": vehicle,
+            "scenario": sc.name,
+            "full_thrust": full_thrust(sc),
+            "constraints": resolved,
+        }
         per_kind: dict[str, Any] = {}
         val_metric: dict[str, Any] = {}
         for kind in kinds:
@@ -134,14 +199,14 @@ def _run_cells(
                 sc,
                 kind,
                 objectives=objectives,
-                constraints=constraints,
+                constraints=resolved,
                 samples=samples,
                 validation=validation,
                 seed=seed,
                 backend=backend,
-                source=keys[key],
+                source=sources[key],
             )
-            cell = root / key / kind
+            cell = root / vehicle / key / kind
             h, s = tune(
                 problem,
                 cell,
@@ -158,6 +223,7 @@ def _run_cells(
             )
             metric = problem.objectives[0].terms[0][1]
             row: dict[str, Any] = {
+                "vehicle": vehicle,
                 "scenario": key,
                 "kind": kind,
                 "metric": metric,
@@ -199,7 +265,11 @@ def _run_cells(
                 key=(0xF5, chosen.index(key)),
             )
             mean_diff = float(np.nanmean(val_metric["fsmc"] - val_metric["smc"]))
-            fronts.setdefault("_verdict", {})[key] = {"fsmc_minus_smc": mean_diff, "ci": diff}
+            fronts.setdefault("_verdict", {})[key] = {
+                "vehicle": vehicle,
+                "fsmc_minus_smc": mean_diff,
+                "ci": diff,
+            }
         fronts[key] = per_kind
     verdict = fronts.pop("_verdict", {})
     data = {
@@ -207,6 +277,8 @@ def _run_cells(
         "budget": budget,
         "method": method,
         "seed": seed,
+        "constraints": list(constraints),
+        "scenarios": scen_info,
         "rows": rows,
         "fsmc_vs_smc": verdict,
     }
@@ -216,7 +288,7 @@ def _run_cells(
     )
     md = _markdown(data)
     write_atomic(root / "leaderboard.md", lambda tmp: Path(tmp).write_text(md, encoding="utf-8"))
-    _plot_fronts(root, fronts)
+    _plot_fronts(root, fronts, scen_info)
     return root / "leaderboard.md"
 
 
@@ -228,9 +300,19 @@ def _markdown(data: dict[str, Any]) -> str:
         f"(seed {data['seed']}); values on the held-out validation runs, mean with a 95 % BCa "
         "bootstrap interval; 'ok' = every constraint holds on every validation run.",
         "",
-        "| scenario | kind | metric | hand-picked (validation) | ok | tuned (validation) | ok | "
-        "tuned (training) |",
-        "|---|---|---|---|---|---|---|---|",
+        "Constraints per scenario (a limit in units of `thrust` is the scenario's full thrust):",
+        "",
+        "| vehicle | scenario | full thrust (N) | constraints |",
+        "|---|---|---|---|",
+        *[
+            f"| {i['vehicle']} | {k} | {i['full_thrust']:.6g} | "
+            f"{', '.join(f'`{c}`' for c in i['constraints']) or 'none'} |"
+            for k, i in data["scenarios"].items()
+        ],
+        "",
+        "| vehicle | scenario | kind | metric | hand-picked (validation) | ok | tuned (validation) | "
+        "ok | tuned (training) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in data["rows"]:
         hp, tu = r.get("hand_picked", {}), r.get("tuned", {})
@@ -241,7 +323,7 @@ def _markdown(data: dict[str, Any]) -> str:
             return f"{d['val_mean']:.4g} {_pairs(d['val_ci'])}"
 
         lines.append(
-            f"| {r['scenario']} | {r['kind']} | {r['metric']} | {cell(hp)} | "
+            f"| {r['vehicle']} | {r['scenario']} | {r['kind']} | {r['metric']} | {cell(hp)} | "
             f"{'ok' if hp.get('val_feasible') else 'no'} | {cell(tu)} | "
             f"{'ok' if tu.get('val_feasible') else 'no'} | {tu.get('train_objective', float('nan')):.4g} |"
         )
@@ -250,16 +332,18 @@ def _markdown(data: dict[str, Any]) -> str:
             "",
             "Tuned fsmc minus tuned smc (paired, validation runs):",
             "",
-            "| scenario | mean difference | 95 % interval |",
-            "|---|---|---|",
+            "| vehicle | scenario | mean difference | 95 % interval |",
+            "|---|---|---|---|",
         ]
         for key, v in data["fsmc_vs_smc"].items():
-            lines.append(f"| {key} | {v['fsmc_minus_smc']:.4g} | {_pairs(v['ci'])} |")
+            lines.append(
+                f"| {v['vehicle']} | {key} | {v['fsmc_minus_smc']:.4g} | {_pairs(v['ci'])} |"
+            )
     lines.append("")
     return "\n".join(lines)
 
 
-def _plot_fronts(root: Path, fronts: dict[str, dict[str, Any]]) -> None:
+def _plot_fronts(root: Path, fronts: dict[str, dict[str, Any]], scen_info: dict[str, Any]) -> None:
     plt = pyplot()
     (root / "plots").mkdir(exist_ok=True)
     for key, per_kind in fronts.items():
@@ -277,7 +361,11 @@ def _plot_fronts(root: Path, fronts: dict[str, dict[str, Any]]) -> None:
             ax.set_ylabel("mean IAE (m s)")
             ax.set_xscale("log")
         axes[0].legend(fontsize=8)
-        fig.suptitle(f"{key}: Pareto fronts of the feasible candidates (training runs)")
+        vehicle = scen_info[key]["vehicle"]
+        fig.suptitle(
+            f"vehicle {vehicle}, scenario {key}: Pareto fronts of the feasible candidates "
+            "(training runs)"
+        )
         fig.tight_layout()
-        save_figure(fig, root / "plots" / f"pareto_{key}.png")
+        save_figure(fig, root / "plots" / f"pareto_{vehicle}_{key}.png")
         plt.close(fig)
