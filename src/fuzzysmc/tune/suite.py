@@ -2,8 +2,9 @@
 each suite scenario and each shipped vehicle, and the tuned leaderboard beside the hand-picked one.
 
 Loops: vehicle (:data:`fuzzysmc.suite.definition.SUITE_VEHICLES`) × that vehicle's suite scenarios
-× controller kind. Each cell is a :func:`fuzzysmc.tune.tune` directory
-``DIR/<vehicle>/<scenario>/<kind>/`` (resumable). Constraints are the same on every cell, with one
+× controller kind. Each cell is a :func:`fuzzysmc.tune.tune` directory ``DIR/<scenario>/<kind>/``
+(resumable; a designed vehicle's scenario key is the vehicle's name: ``DIR/remus100/smc/``), with
+the figure ``DIR/plots/pareto_<scenario>.png``. Constraints are the same on every cell, with one
 per-vehicle unit: a limit written as a multiple of ``thrust`` (``u_peak <= thrust``,
 ``chattering <= 0.5*thrust``) is that multiple of the scenario's full thrust — its
 ``actuator.thrust_max`` (the vehicle file's larger thrust limit), or for an ideal thruster the
@@ -206,7 +207,7 @@ def _run_cells(
                 backend=backend,
                 source=sources[key],
             )
-            cell = root / vehicle / key / kind
+            cell = root / key / kind  # a vehicle's scenario key is the vehicle's name
             h, s = tune(
                 problem,
                 cell,
@@ -367,5 +368,5 @@ def _plot_fronts(root: Path, fronts: dict[str, dict[str, Any]], scen_info: dict[
             "(training runs)"
         )
         fig.tight_layout()
-        save_figure(fig, root / "plots" / f"pareto_{vehicle}_{key}.png")
+        save_figure(fig, root / "plots" / f"pareto_{key}.png")
         plt.close(fig)
