@@ -1,15 +1,17 @@
 """The scenario suite: every controller on every realism scenario, and a leaderboard.
 
-``fuzzysmc suite`` (or :func:`run_suite`) builds one Monte Carlo study per suite scenario (paper cases 1
-and 2, a realistic thruster, 10 Hz control from a noisy sensor, waves, a current, a payload drop) with
-the same controllers, runs each through :func:`fuzzysmc.montecarlo.run_study` (atomic Parquet chunks,
+``fuzzysmc suite`` (or :func:`run_suite`) builds one Monte Carlo study per suite scenario (on the paper's
+vehicle: paper cases 1 and 2, a realistic thruster, 10 Hz control from a noisy sensor, waves, a
+current, a payload drop; on REMUS 100 and BlueROV2 Heavy, the scenario ``fuzzysmc design`` derives)
+with the same controllers, runs each through :func:`fuzzysmc.montecarlo.run_study` (atomic Parquet chunks,
 resumable), and writes a leaderboard: per scenario × controller the mean and a 95 % BCa bootstrap
 interval of the key metrics, the failure rate with its Wilson interval, a rank, and figures. See
 ``docs/suite.md``.
 
-Every controller is derived from the scenario's own ``[controller]`` table (its ``lam``, ``phi``,
-``error`` convention and nominal model), so each scenario's sensor, estimator and actuator apply to all
-of them; all controllers of a scenario see the same sampled runs (common random numbers), and since the
+Every controller is derived from the scenario's own ``[controller]`` table, its design point (its
+``lam``, ``k``, ``phi``, ``error`` convention, nominal model and tuners; the PID, super-twisting and
+cascaded gains scaled from it), so each scenario's sensor, estimator and actuator apply to all of
+them; all controllers of a scenario see the same sampled runs (common random numbers), and since the
 root seed is shared, run ``i`` has the same noise seed in every scenario.
 
 Output directory::
@@ -28,9 +30,11 @@ statistics, from :mod:`fuzzysmc.stats`), :mod:`~fuzzysmc.suite.rendering` (Markd
 
 Examples
 --------
->>> from fuzzysmc.suite import SUITE_CONTROLLERS, SUITE_SCENARIOS
+>>> from fuzzysmc.suite import SUITE_CONTROLLERS, SUITE_SCENARIOS, SUITE_VEHICLES
 >>> [key for key, _ in SUITE_SCENARIOS][:2]
 ['paper_case1', 'paper_case2']
+>>> SUITE_VEHICLES
+('paper', 'remus100', 'bluerov2_heavy')
 >>> len(SUITE_CONTROLLERS)
 10
 """
@@ -43,6 +47,7 @@ from fuzzysmc.suite.definition import (
     LEADERBOARD_METRICS,
     SUITE_CONTROLLERS,
     SUITE_SCENARIOS,
+    SUITE_VEHICLES,
     SuiteError,
     SuiteInterrupted,
     SuiteOutcome,
@@ -59,6 +64,7 @@ __all__ = [
     "LEADERBOARD_METRICS",
     "SUITE_CONTROLLERS",
     "SUITE_SCENARIOS",
+    "SUITE_VEHICLES",
     "SuiteError",
     "SuiteInterrupted",
     "SuiteOutcome",
