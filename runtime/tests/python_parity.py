@@ -64,7 +64,7 @@ def main() -> int:
         from fuzzysmc import cbackend
         from fuzzysmc import native as cb
         from fuzzysmc.fuzzy import presets
-        from fuzzysmc.metrics import compute_metrics
+        from fuzzysmc.metrics import compute_metrics, has_sliding_surface, run_status
         from fuzzysmc.simulate import RunSpec, Timing, hold_steps, noise_length, simulate_runs
     except Exception as exc:  # the reference is developed concurrently
         if os.environ.get("CI", "").strip().lower() == "true":
@@ -229,6 +229,13 @@ def main() -> int:
                 ok = (math.isnan(a) and math.isnan(b)) or abs(a - b) <= TOL * max(abs(b), 1e-12)
                 check(ok, f"{name} run {i} metric {field}: C {a!r} vs Python {b!r}")
             c_status = lib.metric_status[int(m_c["status"])]
+            if not has_sliding_surface(res):  # the runtime's status is the surface's: the rule
+                c_status = run_status(  # of fuzzysmc.metrics maps it (as fuzzysmc.cbackend does)
+                    diverged=c_status == "diverged",
+                    has_surface=False,
+                    t_reach=float(m_c["t_reach"]),
+                    t_band=float(m_c["t_band"]),
+                )
             check(c_status == m_py.status, f"{name} run {i}: status {c_status} vs {m_py.status}")
         print(
             f"  {name:28s} max rel diff {worst:.2e}, bitwise identical {n_same}/{n_total} samples"

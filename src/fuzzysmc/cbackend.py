@@ -30,7 +30,7 @@ from fuzzysmc.cstructs import (
     runs_array,
     unsupported,
 )
-from fuzzysmc.metrics import Metrics
+from fuzzysmc.metrics import REACH_METRICS, Metrics, run_status
 from fuzzysmc.native import Batch, CBackendUnavailable, CLib, Mode, load_library
 from fuzzysmc.result import Result
 from fuzzysmc.scenario import ControllerSpec, EstimatorSpec
@@ -171,12 +171,19 @@ class PreparedRuns:
         met = out["metrics"]
         clib = self.batch.clib
         rows = []
-        for i in range(len(self.runs)):
+        for i, o in enumerate(self.outputs):
             values = {name: float(met[name][i]) for name in clib.metric_names}
-            status = clib.metric_status[int(met["status"][i])]
-            if self.spec.kind == "pid":
-                values["t_reach"] = values["t_reach_nominal"] = math.nan
-                values["rms_after_reach"] = values["max_error_after_reach"] = math.nan
+            # the runtime's status is the surface's (never_reached without one): the one rule
+            # (fuzzysmc.metrics.run_status) decides, as compute_metrics does for full traces
+            has_surface = any(name == "s" for name, _ in o.signals)
+            if not has_surface:
+                values.update(dict.fromkeys(REACH_METRICS, math.nan))
+            status = run_status(
+                diverged=clib.metric_status[int(met["status"][i])] == "diverged",
+                has_surface=has_surface,
+                t_reach=values["t_reach"],
+                t_band=values["t_band"],
+            )
             rows.append(Metrics(**values, status=status))
         return rows
 

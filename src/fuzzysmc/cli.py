@@ -315,26 +315,26 @@ def cmd_validate(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return EXIT_OK
 
 
-def _fmt(x: Any) -> str:
-    if x is None:
-        return "—"
-    if isinstance(x, float):
-        return f"{x:.4g}" if math.isfinite(x) else "—"
-    return str(x)
-
-
 def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc run``."""
     import fuzzysmc
-    from fuzzysmc.rundir import RUN_KIND, check_target, output_lock, write_run_dir
+    from fuzzysmc.metrics import has_sliding_surface
+    from fuzzysmc.rundir import (
+        RUN_KIND,
+        check_target,
+        default_run_dir,
+        output_lock,
+        write_run_dir,
+    )
     from fuzzysmc.scenario import resolve_scenario_path
-    from fuzzysmc.tables import METRIC_LABELS
+    from fuzzysmc.tables import METRIC_LABELS, metric_text
 
     overrides = _overrides(args.overrides)
     sc = fuzzysmc.load_scenario(args.scenario, overrides=overrides or None)
     for w in _warnings(sc):
         err.write(f"warning: {w}\n")
-    target = args.out if args.out is not None else Path("runs") / sc.name  # sc.name: a safe name
+    # sc.name is a safe name; the kind of a --set controller.kind joins it (docs/cli.md)
+    target = args.out if args.out is not None else default_run_dir(sc.name, overrides)
     inputs = [resolve_scenario_path(args.scenario)]
     command = ["fuzzysmc", *args.argv]
     with output_lock(target, command=command):  # held until the run directory is in place
@@ -360,8 +360,9 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"{sc.name}: {sc.controller.label}, backend {res.meta.get('backend')}, "
         f"status {m['status']}\n"
     )
+    surface = has_sliding_surface(res)
     for k in ("t_reach", "t_band", "t_settle", "overshoot_pct", "iae", "effort", "u_peak"):
-        out.write(f"  {METRIC_LABELS[k]:<24} {_fmt(m[k])}\n")
+        out.write(f"  {METRIC_LABELS[k]:<24} {metric_text(k, m[k], sliding_surface=surface)}\n")
     out.write(f"wrote {target}\n")
     return EXIT_OK
 
@@ -375,9 +376,9 @@ def _check_out(target: Path, kind: str, inputs: Sequence[Path] = ()) -> None:
 
 def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc compare``."""
-    from fuzzysmc.metrics import METRIC_NAMES
+    from fuzzysmc.metrics import METRIC_NAMES, has_sliding_surface
     from fuzzysmc.rundir import atomic_dir, base_manifest, read_run_dir, write_json
-    from fuzzysmc.tables import METRIC_LABELS, csv_text, markdown_table, overrides_text
+    from fuzzysmc.tables import METRIC_LABELS, csv_text, markdown_table, metric_text, overrides_text
 
     runs = [read_run_dir(p) for p in args.runs]
     _check_out(args.out, "fuzzysmc.compare", inputs=args.runs)
@@ -386,8 +387,16 @@ def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         labels = [str(r.path) for r in runs]
     with atomic_dir(args.out, inputs=args.runs, command=["fuzzysmc", *args.argv]) as tmp:
         header = ["metric", *labels]
+        surfaces = [has_sliding_surface(r.result) for r in runs]
         rows = [
-            [METRIC_LABELS.get(k, k), *(_fmt(r.metrics.get(k)) for r in runs)] for k in METRIC_NAMES
+            [
+                METRIC_LABELS.get(k, k),
+                *(
+                    metric_text(k, r.metrics.get(k), sliding_surface=surf)
+                    for r, surf in zip(runs, surfaces, strict=True)
+                ),
+            ]
+            for k in METRIC_NAMES
         ]
         info = [
             ["scenario", *(str(r.manifest.get("scenario")) for r in runs)],

@@ -2,6 +2,11 @@
 
 The names of :class:`Metrics` fields are the public JSON interface (``metrics.json``); their definitions
 are in ``docs/architecture.md`` ("Metrics"). Times that never happen are NaN (``null`` in JSON).
+
+A controller has a sliding surface when its run logs the signal ``s`` (:func:`has_sliding_surface`:
+every kind but the PID). The reaching metrics (``t_reach``, ``t_reach_nominal``, ``rms_after_reach``,
+``max_error_after_reach``) are defined on that surface and are NaN without one, which then means
+"not applicable", not "never reached"; :func:`run_status` is the one rule for ``status``.
 """
 
 from __future__ import annotations
@@ -17,9 +22,31 @@ from fuzzysmc.result import Result
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["METRIC_NAMES", "Metrics", "compute_metrics"]
+__all__ = [
+    "METRIC_NAMES",
+    "REACH_METRICS",
+    "STATUSES",
+    "Metrics",
+    "compute_metrics",
+    "has_sliding_surface",
+    "run_status",
+]
 
 BAND_FRACTION = 0.02  # the 2 % band of t_band and t_settle
+
+#: Values of :attr:`Metrics.status`: ``ok``; ``never_reached`` (a controller with a sliding surface
+#: never reached it, ``|s| <= phi``); ``never_in_band`` (a controller without one never entered the
+#: 2 % band of the set point); ``diverged``.
+STATUSES: tuple[str, ...] = ("ok", "never_reached", "never_in_band", "diverged")
+
+#: The metrics defined on the controller's sliding surface: NaN, meaning "not applicable", for a
+#: controller without one.
+REACH_METRICS: tuple[str, ...] = (
+    "t_reach",
+    "t_reach_nominal",
+    "rms_after_reach",
+    "max_error_after_reach",
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,7 +67,7 @@ class Metrics:
     chattering: float  # N/s, total variation of u per second
     u_peak: float  # N
     w_peak: float  # m/s
-    status: str  # ok | never_reached | diverged
+    status: str  # one of STATUSES (run_status)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping (NaN → ``None``)."""
@@ -67,6 +94,35 @@ def _first_time(mask: NDArray[np.bool_], time: FloatArray) -> tuple[float, int]:
     if mask.size == 0 or not mask[idx]:
         return math.nan, -1
     return float(time[idx]), idx
+
+
+def has_sliding_surface(result: Result) -> bool:
+    """Whether the run's controller has a sliding surface: it logs ``s`` (every kind but the PID;
+    the signals of each kind are stated by the runtime's ``sim_signals.c`` and the Python
+    controllers, and tested against each other)."""
+    return "s" in result.signals
+
+
+def run_status(*, diverged: bool, has_surface: bool, t_reach: float, t_band: float) -> str:
+    """The status of a run (the one rule, for both backends; values :data:`STATUSES`).
+
+    ``"diverged"`` if the run diverged; otherwise a controller with a sliding surface is ``"ok"``
+    once it reaches it (``t_reach`` finite) and ``"never_reached"`` if not, and a controller without
+    one (a PID) is ``"ok"`` once the depth enters the 2 % band of the set point (``t_band`` finite)
+    and ``"never_in_band"`` if not.
+
+    Examples
+    --------
+    >>> run_status(diverged=False, has_surface=False, t_reach=float("nan"), t_band=7.5)
+    'ok'
+    >>> run_status(diverged=False, has_surface=True, t_reach=float("nan"), t_band=7.5)
+    'never_reached'
+    """
+    if diverged:
+        return "diverged"
+    if has_surface:
+        return "ok" if math.isfinite(t_reach) else "never_reached"
+    return "ok" if math.isfinite(t_band) else "never_in_band"
 
 
 def compute_metrics(result: Result) -> Metrics:
@@ -122,12 +178,12 @@ def compute_metrics(result: Result) -> Metrics:
     chattering = float(np.sum(np.abs(np.diff(u))) / (n * dt)) if n > 1 else 0.0
     u_peak = float(np.max(np.abs(u))) if n else math.nan
     w_peak = float(np.max(np.abs(w))) if n else math.nan
-    if result.status == "diverged":
-        status = "diverged"
-    elif k_reach < 0:
-        status = "never_reached"
-    else:
-        status = "ok"
+    status = run_status(
+        diverged=result.status == "diverged",
+        has_surface=has_sliding_surface(result),
+        t_reach=t_reach,
+        t_band=t_band,
+    )
     return Metrics(
         t_reach=t_reach,
         t_reach_nominal=t_reach_nom,

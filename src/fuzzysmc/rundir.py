@@ -45,7 +45,7 @@ import numpy as np
 
 from fuzzysmc._version import __version__
 from fuzzysmc.jsonio import json_text
-from fuzzysmc.metrics import compute_metrics
+from fuzzysmc.metrics import compute_metrics, has_sliding_surface
 from fuzzysmc.outlock import OutputLocked, RunDirError, absolute, os_reason, output_lock
 from fuzzysmc.result import Result
 
@@ -58,6 +58,7 @@ __all__ = [
     "atomic_dir",
     "base_manifest",
     "check_target",
+    "default_run_dir",
     "output_lock",
     "read_manifest",
     "read_run_dir",
@@ -70,6 +71,21 @@ MANIFEST_NAME = "manifest.json"
 RUN_KIND = "fuzzysmc.run"
 STUDY_KIND = "fuzzysmc.montecarlo"
 FORMAT_VERSION = 1
+
+
+def default_run_dir(scenario_name: str, overrides: Mapping[str, Any] | None = None) -> Path:
+    """Where ``fuzzysmc run`` writes without ``--out``: ``runs/NAME``, and ``runs/NAME+KIND`` when
+    ``--set controller.kind=KIND`` changes the control law (the name says what ran).
+
+    Examples
+    --------
+    >>> default_run_dir("paper_case1_smc").as_posix()
+    'runs/paper_case1_smc'
+    >>> default_run_dir("paper_case1_smc", {"controller.kind": "pid", "controller.k": 30}).as_posix()
+    'runs/paper_case1_smc+pid'
+    """
+    kind = (overrides or {}).get("controller.kind")
+    return Path("runs") / (scenario_name if kind is None else f"{scenario_name}+{kind}")
 
 
 def write_json(path: Path, data: Any) -> Path:
@@ -390,6 +406,7 @@ def write_run_dir(
                 "seed": int(scenario.seed),
                 "controller": scenario.controller.label,
                 "status": metrics.status,
+                "sliding_surface": has_sliding_surface(result),
                 "overrides": dict(overrides or {}),
                 "command": list(command) if command is not None else None,
                 "figures": fig_files,

@@ -28,7 +28,7 @@ import numpy as np
 
 from fuzzysmc.jsonio import json_text
 from fuzzysmc.matrix import Cell, StudyConfig
-from fuzzysmc.metrics import METRIC_NAMES, Metrics
+from fuzzysmc.metrics import METRIC_NAMES, REACH_METRICS, Metrics
 from fuzzysmc.types import FigureInfo
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
     "aggregate",
     "beats",
     "markdown_table",
+    "metric_text",
     "overrides_text",
     "write_index",
     "write_study_tables",
@@ -155,6 +156,31 @@ def fmt(x: float, metric: str = "") -> str:
     if not math.isfinite(x):
         return "—"
     return f"{x:.{_decimals(x, metric)}f}"
+
+
+NOT_APPLICABLE = "n/a (no sliding surface)"
+"""How a reaching metric of a controller without a sliding surface reads (not a failure)."""
+
+
+def metric_text(name: str, value: Any, *, sliding_surface: bool = True) -> str:
+    """One metric of one run for people (``fuzzysmc run``, ``compare``): 4 significant digits,
+    ``—`` for a time that never happens, :data:`NOT_APPLICABLE` for a metric of
+    :data:`~fuzzysmc.metrics.REACH_METRICS` when the controller has no sliding surface.
+
+    Examples
+    --------
+    >>> metric_text("t_reach", None), metric_text("t_reach", None, sliding_surface=False)
+    ('—', 'n/a (no sliding surface)')
+    >>> metric_text("iae", 70.2414), metric_text("status", "ok")
+    ('70.24', 'ok')
+    """
+    if not sliding_surface and name in REACH_METRICS:
+        return NOT_APPLICABLE
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return f"{value:.4g}" if math.isfinite(value) else "—"
+    return str(value)
 
 
 def fmt_agg(a: Aggregate, metric: str) -> str:

@@ -422,3 +422,32 @@ def test_run_a_controller_without_sliding_signals(
     assert "PID" in out
     assert (out_dir / "figures" / "overview.png").is_file()
     assert not (out_dir / "figures" / "phase_plane.png").exists()
+
+
+def test_a_controller_without_a_sliding_surface_has_its_own_status(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A PID that settles is ``ok`` with its reaching time "n/a", not a failure; and the default run
+    directory says which controller ran (``runs/NAME+KIND`` after ``--set controller.kind``)."""
+    monkeypatch.chdir(tmp_path)
+    base = ["run", "paper_case1_smc", "--set", "disturbance.sigma=0", "--no-figures"]
+    code, out, err = run([*base, "--set", "controller.kind=pid"], capsys)
+    assert code == 0, err
+    pid_dir = tmp_path / "runs" / "paper_case1_smc+pid"
+    assert "status ok" in out and f"wrote {Path('runs') / 'paper_case1_smc+pid'}" in out
+    assert re.search(r"t_reach \(s\) +n/a \(no sliding surface\)", out)
+    manifest = json.loads((pid_dir / "manifest.json").read_text())
+    metrics = json.loads((pid_dir / "metrics.json").read_text())
+    assert (manifest["status"], manifest["sliding_surface"]) == ("ok", False)
+    assert metrics["status"] == "ok" and metrics["t_reach"] is None
+    assert metrics["t_settle"] is not None
+    code, out, err = run(base, capsys)  # no kind override: the scenario's name
+    assert code == 0, err
+    assert json.loads((tmp_path / "runs/paper_case1_smc/manifest.json").read_text())[
+        "sliding_surface"
+    ]
+    cmp = ["compare", "runs/paper_case1_smc", "runs/paper_case1_smc+pid", "--no-figures"]
+    code, out, err = run([*cmp, "--out", "runs/cmp"], capsys)
+    assert code == 0, err
+    t_reach = next(line for line in out.splitlines() if line.startswith("| t_reach (s)"))
+    assert "n/a (no sliding surface)" in t_reach and t_reach.count("n/a") == 1

@@ -37,7 +37,10 @@ def test_rows_and_schema(small_scenario: fuzzysmc.Scenario) -> None:
             for x in rows
         ]
         assert params[0] == params[1] == params[2]
-    assert set(table.column("status").to_pylist()) <= {"ok", "never_reached", "diverged"}
+    ctrl, status = (table.column(k).to_pylist() for k in ("controller", "status"))
+    assert set(status) <= set(fuzzysmc.metrics.STATUSES)
+    # a PID has no sliding surface to reach
+    assert all(s != "never_reached" for c, s in zip(ctrl, status, strict=True) if c == "pid")
 
 
 def test_deterministic_and_independent_of_the_chunk_layout(
@@ -87,17 +90,38 @@ def test_failure_classes(small_scenario: fuzzysmc.Scenario) -> None:
 
 
 def test_classify_failure_order() -> None:
-    spec = fuzzysmc.ControllerSpec()
-    pid = fuzzysmc.ControllerSpec(kind="pid", pid=fuzzysmc.scenario.PIDSpec())
     base = fuzzysmc.Metrics(*([1.0] * 14), status="ok")  # type: ignore[arg-type]
     f = FailureSpec(0.5)
-    assert classify_failure(base, 0.9, spec, f) == "saturated"
-    assert classify_failure(base, 0.1, spec, f) == "none"
-    assert classify_failure(replace(base, status="diverged"), 0.9, spec, f) == "diverged"
-    assert classify_failure(replace(base, status="never_reached"), 0.0, spec, f) == "never_reached"
-    # a PID has no sliding surface: only the set-point band counts
-    assert classify_failure(replace(base, status="never_reached"), 0.0, pid, f) == "none"
-    assert classify_failure(replace(base, t_band=math.nan), 0.0, pid, f) == "never_reached"
+    assert classify_failure(base, 0.9, f) == "saturated"
+    assert classify_failure(base, 0.1, f) == "none"
+    assert classify_failure(replace(base, status="diverged"), 0.9, f) == "diverged"
+    assert classify_failure(replace(base, status="never_reached"), 0.0, f) == "never_reached"
+    # a PID has no sliding surface: its status says whether it entered the band
+    assert classify_failure(replace(base, status="never_in_band"), 0.0, f) == "never_reached"
+    assert classify_failure(replace(base, t_reach=math.nan), 0.0, f) == "none"
+    # the band counts for every controller
+    assert classify_failure(replace(base, t_band=math.nan), 0.0, f) == "never_reached"
+
+
+def test_status_of_a_pid_in_both_backends() -> None:
+    """One status rule (fuzzysmc.metrics.run_status) for full traces and the C metrics-only batch:
+    a PID that settles is ``ok`` and has no reaching time; one held away from the set point is
+    ``never_in_band``."""
+    from fuzzysmc.montecarlo.evaluate import simulate_metrics
+
+    settles = fuzzysmc.load_scenario(
+        "paper_case1_smc", overrides={"controller.kind": "pid", "disturbance.sigma": 0.0}
+    )
+    held = fuzzysmc.load_scenario(
+        "paper_case1_smc",
+        overrides={"controller.kind": "pid", "disturbance.sigma": 0.0, "simulation.t_final": 5.0},
+    )
+    backends = ["python", "c"] if fuzzysmc.cbackend.available() else ["python"]
+    for backend in backends:
+        ok, never = (simulate_metrics([sc], backend)[0].metrics for sc in (settles, held))
+        assert (ok.status, never.status) == ("ok", "never_in_band"), backend
+        assert math.isfinite(ok.t_band) and math.isnan(never.t_band)
+        assert math.isnan(ok.t_reach) and math.isnan(ok.rms_after_reach)
 
 
 def test_c_backend_agrees_with_python(small_scenario: fuzzysmc.Scenario) -> None:

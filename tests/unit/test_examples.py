@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import math
 from pathlib import Path
 from types import ModuleType
 
@@ -27,7 +28,12 @@ def test_compare_example() -> None:
 
 def test_custom_controller_example() -> None:
     m = _load("custom_controller").main(20.0)
-    assert m.iae > 0 and m.status == "never_reached"  # a PD law has no sliding surface
+    # a PD law has no sliding surface: no reaching time, and the 2 % band gives the status
+    assert (
+        m.iae > 0
+        and math.isnan(m.t_reach)
+        and m.status == ("ok" if m.t_band >= 0 else "never_in_band")
+    )
 
 
 def test_user_plant_example() -> None:

@@ -53,7 +53,8 @@ def test_linear_approach_metrics() -> None:
     assert m.t_band == pytest.approx(1.0)
     assert m.t_settle == pytest.approx(1.0)
     assert m.overshoot_pct == 0.0
-    assert math.isnan(m.t_reach) and m.status == "never_reached"
+    # no sliding surface (no ``s`` logged): the reaching metrics do not apply, the band decides
+    assert math.isnan(m.t_reach) and m.status == "ok"
 
 
 def test_overshoot_and_settle() -> None:

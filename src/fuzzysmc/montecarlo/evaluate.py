@@ -26,7 +26,7 @@ from fuzzysmc.metrics import METRIC_NAMES, Metrics, compute_metrics
 from fuzzysmc.montecarlo.sampling import PARAM_COLUMNS, Study
 from fuzzysmc.plan import batch_key, c_supports
 from fuzzysmc.result import Result
-from fuzzysmc.scenario import ControllerSpec, Scenario
+from fuzzysmc.scenario import Scenario
 from fuzzysmc.scenario.montecarlo import FailureSpec
 from fuzzysmc.simulate import RunSpec
 
@@ -68,15 +68,15 @@ def saturated_fraction(result: Result, thrust_max: float) -> float:
     return float(np.count_nonzero(at_limit)) / result.n
 
 
-def classify_failure(
-    m: Metrics, sat_fraction: float, controller: ControllerSpec, failure: FailureSpec
-) -> str:
-    """``"diverged"``, ``"never_reached"`` (its sliding surface, or the 2 % band of the set point),
-    ``"saturated"`` (longer than ``failure.saturated_fraction`` at the thrust limit) or ``"none"``."""
+def classify_failure(m: Metrics, sat_fraction: float, failure: FailureSpec) -> str:
+    """``"diverged"``; ``"never_reached"``: the run's status is not ``ok`` (a controller with a
+    sliding surface never reached it, one without never entered the 2 % band:
+    :func:`fuzzysmc.metrics.run_status`) or the depth never entered the 2 % band of the set point;
+    ``"saturated"`` (longer than ``failure.saturated_fraction`` at the thrust limit); or ``"none"``.
+    """
     if m.status == "diverged":
         return "diverged"
-    has_surface = controller.kind != "pid"
-    if (has_surface and m.status == "never_reached") or math.isnan(m.t_band):
+    if m.status != "ok" or math.isnan(m.t_band):
         return "never_reached"
     if sat_fraction > failure.saturated_fraction:
         return "saturated"
@@ -190,7 +190,7 @@ def evaluate_chunk(study: Study, chunk: int, *, threads: int = 1) -> Any:
     n_c = len(study.controllers)
     cols: dict[str, list[Any]] = {f.name: [] for f in table_schema()}
     for j, s in enumerate(sampled):
-        for c, (name, ctrl) in enumerate(study.controllers):
+        for c, (name, _) in enumerate(study.controllers):
             rm = per_ctrl[c][j]
             cols["run"].append(s.run)
             cols["controller"].append(name)
@@ -202,7 +202,7 @@ def evaluate_chunk(study: Study, chunk: int, *, threads: int = 1) -> Any:
             cols["saturated_fraction"].append(rm.saturated_fraction)
             cols["status"].append(rm.metrics.status)
             cols["failure"].append(
-                classify_failure(rm.metrics, rm.saturated_fraction, ctrl, study.failure)
+                classify_failure(rm.metrics, rm.saturated_fraction, study.failure)
             )
     assert len(cols["run"]) == len(run_ids) * n_c
     return pa.table(cols, schema=table_schema())

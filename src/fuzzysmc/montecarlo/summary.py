@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzysmc.metrics import STATUSES
 from fuzzysmc.montecarlo.columns import KEY_METRICS, Columns
 from fuzzysmc.montecarlo.evaluate import FAILURES, FLOAT_METRICS
 from fuzzysmc.montecarlo.plots import plot_report
@@ -119,10 +120,7 @@ def summarize(
             "failures": reasons,
             # the sampled parameter the failures concentrate at (why they fail), or None
             "failure_driver": failure_driver(cols.params[c], fail != "none"),
-            "status": {
-                s: int(np.count_nonzero(cols.status[c] == s))
-                for s in ("ok", "never_reached", "diverged")
-            },
+            "status": {s: int(np.count_nonzero(cols.status[c] == s)) for s in STATUSES},
             "metrics": {m: _stats(cols.kept[c][m]) for m in FLOAT_METRICS},
         }
     paired: dict[str, Any] = {}
@@ -243,7 +241,8 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
         "",
         "## Failures",
         "",
-        "A run fails when it diverged, never reached its sliding surface (or the 2 % band), or spent "
+        "A run fails when it diverged, never reached its sliding surface (if it has one: a PID has "
+        "none), never entered the 2 % band of the set point, or spent "
         f"more than {st['failure']['saturated_fraction']:.0%} of the run at the thrust limit.",
         "",
         "| controller | failure rate | Wilson 95 % | diverged | never reached | saturated |",
