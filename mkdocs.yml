@@ -58,11 +58,16 @@ nav:
       - Write a scenario: howto/scenario.md
       - Your own vehicle from a log: howto/vehicle.md
       - Vehicles and identification: vehicles.md
+      - Design a controller for a vehicle: howto/design.md
+      - Tune a controller: howto/tune.md
+      - Run a Monte Carlo study: howto/montecarlo.md
       - Monte Carlo studies: montecarlo.md
       - The scenario suite: suite.md
       - Fuzzy systems in other formats: formats.md
       - Tune every controller fairly: tuning.md
       - The tuned leaderboard: tuned_leaderboard.md
+      - Export the controller to C: howto/export.md
+      - Fly the MAVLink simulator: howto/mavlink-sim.md
       - Fly it over MAVLink (ArduSub): mavlink.md
       - Benchmarks: benchmarks.md
   - Reference:
@@ -71,6 +76,9 @@ nav:
       - Scenario keys (generated): reference/scenario.md
       - Python API: reference/api.md
       - Scenario API: reference/api-scenario.md
+      - Controllers, plants and estimators API: reference/api-model.md
       - Fuzzy inference API: reference/api-fuzzy.md
       - Figures API: reference/api-plots.md
+      - Studies, vehicles and design API: reference/api-studies.md
+      - Deployment API: reference/api-deploy.md
   - The C runtime: c_runtime.md
