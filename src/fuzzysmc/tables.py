@@ -509,9 +509,7 @@ def verdict_lines(headline: Sequence[Mapping[str, Any]]) -> list[str]:
             f"FSMC (all) {what} than SMC (K = 20 N) in {k1} of {n} step conditions (by the mean), "
             f"and than SMC K=30 in {k2} of {n}."
         )
-        fav = [
-            f"case {r['title']}" for r in step if beats(r[f"{key}:fsmc_all"], r[f"{key}:smc"])
-        ]
+        fav = [f"case {r['title']}" for r in step if beats(r[f"{key}:fsmc_all"], r[f"{key}:smc"])]
         if fav:
             out.append(f"  where FSMC (all) beats SMC on {key}: {'; '.join(fav)}")
     sine = [r for r in headline if r["manoeuvre"] == "sine"]

@@ -53,3 +53,15 @@ def test_every_quickstart_command_runs(tmp_path: Path) -> None:
         )
         assert proc.returncode == 0, f"fuzzysmc {cmd}\n{proc.stdout[-1500:]}\n{proc.stderr[-1500:]}"
         assert "warning: controller.k" not in proc.stderr, cmd  # no ineffective knob in the README
+
+
+@pytest.mark.slow
+def test_the_python_quickstart_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's "From Python" block runs as shown and writes the run figures."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("### From Python", 1)[1]
+    block = re.search(r"```python\n(.*?)```", section, re.DOTALL)
+    assert block is not None, "README: no python block under '### From Python'"
+    monkeypatch.chdir(tmp_path)
+    exec(compile(block.group(1), "README.md", "exec"), {"__name__": "readme"})
+    assert (tmp_path / "figures" / "overview.png").is_file()
