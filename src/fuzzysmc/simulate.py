@@ -78,6 +78,10 @@ class _Noise:
         self.hold = int(self.holds[0]) if bool(np.all(self.holds == self.holds[0])) else 0
         self.floats: list[float] = self.matrix[0].tolist() if len(runs) == 1 else []
 
+    def same(self, j: int, n: int) -> bool:
+        """Whether sub-steps ``j .. j + n - 1`` of every run hold the same sample."""
+        return bool(self.hold) and (j + n - 1) // self.hold == j // self.hold
+
     def sample(self, j: int) -> FloatArray:
         if self.floats:  # one run, on floats
             return self.floats[j // self.hold]  # type: ignore[return-value]
@@ -278,6 +282,7 @@ def simulate_runs(
     surfaced = np.zeros(n_runs) if plant.any_surface else None
 
     sample, ext_held, rk4, plant_parts = held_noise.sample, ext.held, plant.rk4, ext.any_plant
+    advance = plant.advance
     with np.errstate(over="ignore", invalid="ignore"):
         for k, t in enumerate(t_grid.tolist()):
             ref = RefSample(ref_zk[k], ref_vk[k], ref_ak[k])
@@ -323,10 +328,13 @@ def simulate_runs(
             if surfaced is not None:  # 1 when the surface clamped z during period k - 1
                 log.trace("surfaced", k, surfaced)
             log.signal(k, sig)
-            held, noise_j = held0, noise0
+            held, noise_j, sub_loop = held0, noise0, sub
             if surfaced is not None:
                 surfaced = np.zeros(n_runs)
-            for i in range(sub):  # 4. RK4 sub-steps, the command held
+            elif not plant_parts and held_noise.same(j0, sub):  # 4. the same held parts
+                z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
+                sub_loop = 0
+            for i in range(sub_loop):  # 4. RK4 sub-steps, the command held
                 ts = t + i * h
                 if i:
                     noise_i = sample(j0 + i)

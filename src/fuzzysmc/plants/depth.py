@@ -11,14 +11,19 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple, cast
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.plants.checks import finite, require
 from fuzzysmc.plants.disturbance import Disturbance
-from fuzzysmc.plants.heave import heave_acceleration
+from fuzzysmc.plants.heave import (
+    acceleration_source,
+    compile_function,
+    heave_acceleration,
+    rk4_source,
+)
 from fuzzysmc.xp import ARRAYS, FLOATS
 
 FloatArray = NDArray[np.float64]
@@ -227,8 +232,11 @@ class HeaveBatch:
         inv_tau = np.where(has_lag, 1.0 / np.where(has_lag, tau, 1.0), 0.0)
         self.has_lag = bool(has_lag[0]) if scalar else has_lag
         self.inv_tau = float(inv_tau[0]) if scalar else inv_tau
+        self.time_varying = self.vary_m or self.vary_c or self.any_sine
+        self.fused = True  # advance() may run the compiled loop (a user plant: no)
         self._held: Held | None = None  # the held parts of the last rk4 call and their stage values
         self._stage: tuple[FloatArray, FloatArray, FloatArray] = (self.m0, self.m0, self.m0)
+        self._fns: dict[tuple[bool, bool], Any] = {}
 
     def mass(self, t: float) -> FloatArray:
         """``m(t) = m0 (1 + a_m sin(2π t/T_m))`` (kg)."""
@@ -285,6 +293,72 @@ class HeaveBatch:
             w = np.where(hit & (w < 0.0), 0.0, w)
         return z, w, hit
 
+    def _compiled(self, current: bool, repeat: bool) -> Any:
+        """The integrator of this batch, compiled from :func:`~fuzzysmc.plants.heave.rk4_source`
+        with the model's slopes (:func:`~fuzzysmc.plants.heave.acceleration_source`) inlined.
+
+        ``step(h, z, w, ua, u, d1, m1, c1, d2, m2, c2, d4, m4, c4, v_c)``: one step, the stage
+        values given (``*1`` at ``t``, ``*2`` at ``t + h/2``, ``*4`` at ``t + h``); with ``repeat``,
+        ``step(n, h, z, w, ua, u, d1, m1, c1, v_c)``: ``n`` steps with the same stage values. Both
+        return ``(z, w, ua)``.
+        """
+        key = (current, repeat)
+        fn = self._fns.get(key)
+        if fn is not None:
+            return fn
+        lag, scalar = self.any_lag, self.xp.scalar
+        all_lag = lag and (scalar or bool(np.all(self.has_lag)))
+        dl = "dl" if self.d_l is not None else None
+        nw = "nw" if self.net_weight is not None else None
+
+        def slopes(stage: int, time: str, x: tuple[str, ...]) -> tuple[list[str], tuple[str, ...]]:
+            at = "1" if repeat else {1: "1", 2: "2", 3: "2", 4: "4"}[stage]
+            lines, w_r, thrust = [], x[1], "u"
+            if current:
+                w_r = f"r{stage}"
+                lines.append(f"{w_r} = {x[1]} - v_c")
+            if lag:
+                thrust = x[2] if all_lag else f"f{stage}"
+                if not all_lag:
+                    lines.append(f"{thrust} = where(has_lag, {x[2]}, u)")
+            acc = acceleration_source(w_r, thrust, f"d{at}", f"m{at}", f"c{at}", dl, nw)
+            lines.append(f"k{stage}w = {acc}")
+            if not lag:
+                return lines, (x[1], f"k{stage}w")
+            lines.append(f"k{stage}u = (u - {x[2]}) * inv_tau")
+            return lines, (x[1], f"k{stage}w", f"k{stage}u")
+
+        names = ("z", "w", "ua") if lag else ("z", "w")
+        if repeat:
+            lines = ["def step(n, h, z, w, ua, u, d1, m1, c1, v_c):", "    for _ in range(n):"]
+            lines += rk4_source(names, 1, slopes, indent="        ")
+        else:
+            lines = ["def step(h, z, w, ua, u, d1, m1, c1, d2, m2, c2, d4, m4, c4, v_c):"]
+            lines += rk4_source(names, 1, slopes)
+        lines.append("    return z, w, ua")
+        env = {
+            "dl": self.d_l,
+            "nw": self.net_weight,
+            "inv_tau": self.inv_tau,
+            "has_lag": self.has_lag,
+            "where": self.xp.where,
+        }
+        fn = self._fns[key] = compile_function(lines, "step", env)
+        return fn
+
+    def _stages(
+        self, t: float, h: float, held: Held
+    ) -> tuple[tuple[FloatArray, FloatArray, FloatArray], ...]:
+        """The stage values ``(d, m, c)`` at ``t``, ``t + h/2`` and ``t + h``: once per distinct
+        stage time, once for the three when none depends on time (kept while the same held parts
+        come back)."""
+        if self.time_varying:
+            h2 = 0.5 * h
+            return self.stage(t, held), self.stage(t + h2, held), self.stage(t + h, held)
+        if held is not self._held:
+            self._held, self._stage = held, self.stage(t, held)
+        return self._stage, self._stage, self._stage
+
     def rk4(
         self,
         t: float,
@@ -298,48 +372,37 @@ class HeaveBatch:
         """One classical RK4 step of ``h`` (s) from ``t`` with the thrust ``u`` (N) and ``held`` fixed.
 
         Stage times ``t, t + h/2, t + h/2, t + h``; returns the new ``(z, w, u_a)``, in the
-        floating-point order of ``docs/architecture.md`` ("Floating-point order"). The mass, the
-        damping and the disturbance are evaluated once per distinct stage time (once for the four
-        stages when none depends on time: the same values).
+        floating-point order of ``docs/architecture.md`` ("Floating-point order"): the one RK4 of
+        :func:`~fuzzysmc.plants.heave.rk4_source` over the model's slopes (:meth:`_compiled`). The
+        mass, the damping and the disturbance are evaluated once per distinct stage time (once for
+        the four stages when none depends on time: the same values).
         """
-        h2, h6 = 0.5 * h, h / 6.0
-        f, v_c, lag = heave_acceleration, held.v_c, self.any_lag
-        if self.vary_m or self.vary_c or self.any_sine:
-            d1, m1, c1 = self.stage(t, held)
-            d2, m2, c2 = self.stage(t + h2, held)
-            d4, m4, c4 = self.stage(t + h, held)
-        else:  # a function of held alone: kept while the same held parts come back
-            if held is not self._held:
-                self._held, self._stage = held, self.stage(t, held)
-            d1, m1, c1 = d2, m2, c2 = d4, m4, c4 = self._stage
-        inv_tau, dl, nw = self.inv_tau, self.d_l, self.net_weight
-        k1w = f(
-            w if v_c is None else w - v_c, self.thrust(u_a, u) if lag else u, d1, m1, c1, dl, nw
+        (d1, m1, c1), (d2, m2, c2), (d4, m4, c4) = self._stages(t, h, held)
+        step = self._compiled(held.v_c is not None, False)
+        out: tuple[FloatArray, FloatArray, FloatArray] = step(
+            h, z, w, u_a, u, d1, m1, c1, d2, m2, c2, d4, m4, c4, held.v_c
         )
-        w2 = w + h2 * k1w
-        if lag:
-            k1u = (u - u_a) * inv_tau
-            u2 = u_a + h2 * k1u
-        k2w = f(
-            w2 if v_c is None else w2 - v_c, self.thrust(u2, u) if lag else u, d2, m2, c2, dl, nw
+        return out
+
+    def advance(
+        self,
+        t: float,
+        h: float,
+        n: int,
+        z: FloatArray,
+        w: FloatArray,
+        u_a: FloatArray,
+        u: FloatArray,
+        held: Held,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``n`` :meth:`rk4` steps from ``t`` (sub-step ``i`` from ``t + i*h``) with ``u`` and
+        ``held`` fixed: the same bits, without a call per step when nothing depends on time."""
+        if self.time_varying or not self.fused:
+            for i in range(n):
+                z, w, u_a = self.rk4(t + i * h, h, z, w, u_a, u, held)
+            return z, w, u_a
+        d1, m1, c1 = self._stages(t, h, held)[0]
+        out: tuple[FloatArray, FloatArray, FloatArray] = self._compiled(held.v_c is not None, True)(
+            n, h, z, w, u_a, u, d1, m1, c1, held.v_c
         )
-        w3 = w + h2 * k2w
-        if lag:
-            k2u = (u - u2) * inv_tau
-            u3 = u_a + h2 * k2u
-        k3w = f(
-            w3 if v_c is None else w3 - v_c, self.thrust(u3, u) if lag else u, d2, m2, c2, dl, nw
-        )
-        w4 = w + h * k3w
-        if lag:
-            k3u = (u - u3) * inv_tau
-            u4 = u_a + h * k3u
-        k4w = f(
-            w4 if v_c is None else w4 - v_c, self.thrust(u4, u) if lag else u, d4, m4, c4, dl, nw
-        )
-        if lag:
-            k4u = (u - u4) * inv_tau
-            u_a = u_a + h6 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
-        z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
-        w = w + h6 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
-        return z, w, u_a
+        return out

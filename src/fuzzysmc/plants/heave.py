@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import NamedTuple, TypeAlias
+from typing import Any, NamedTuple, TypeAlias
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,9 +49,13 @@ Force: TypeAlias = Value | Callable[[float], Value]
 
 __all__ = [
     "HeaveParams",
+    "Slopes",
+    "acceleration_source",
+    "compile_function",
     "derivatives",
     "heave_acceleration",
     "rk4",
+    "rk4_source",
     "rk4_step",
     "simulate_zoh",
     "terminal_speed_n",
@@ -59,6 +63,47 @@ __all__ = [
 
 State: TypeAlias = tuple[Value, ...]
 Rhs: TypeAlias = Callable[[float, State], State]
+
+
+def acceleration_source(
+    w: str,
+    u: str,
+    d: str,
+    mass: str,
+    d_q: str,
+    d_l: str | None = None,
+    net_weight: str | None = None,
+) -> str:
+    """The model's acceleration as a Python expression over the given names: the one writing of
+    ``w' = (u - d_q*w*|w| - d_l*w + net_weight - d) / mass``, in this order (a ``None`` term is
+    skipped). :func:`heave_acceleration` and the simulator's integrator
+    (:class:`~fuzzysmc.plants.depth.HeaveBatch`) are compiled from it."""
+    acc = f"{u} - {d_q} * {w} * abs({w})"  # builtin abs: arrays and floats
+    if d_l is not None:
+        acc += f" - {d_l} * {w}"
+    if net_weight is not None:
+        acc += f" + {net_weight}"
+    return f"({acc} - {d}) / {mass}"
+
+
+def compile_function(lines: list[str], name: str, env: dict[str, Any] | None = None) -> Any:
+    """The function ``name`` defined by the generated source ``lines`` (globals: ``env``)."""
+    namespace: dict[str, Any] = dict(env or {})
+    code = compile("\n".join(lines), f"<fuzzysmc.plants.heave.{name}>", "exec")
+    exec(code, namespace)  # noqa: S102  # our own generated source
+    return namespace[name]
+
+
+def _accel_function(has_dl: bool, has_nw: bool) -> Any:
+    expr = acceleration_source(
+        "w", "u", "d", "mass", "d_q", "d_l" if has_dl else None, "net_weight" if has_nw else None
+    )
+    return compile_function(
+        ["def acc(w, u, d, mass, d_q, d_l, net_weight):", f"    return {expr}"], "acc"
+    )
+
+
+_ACCEL = {(a, b): _accel_function(a, b) for a in (False, True) for b in (False, True)}
 
 
 def heave_acceleration(
@@ -70,7 +115,8 @@ def heave_acceleration(
     d_l: Value | None = None,
     net_weight: Value | None = None,
 ) -> Value:
-    """``w' = (u - d_q*w*|w| - d_l*w + net_weight - d) / mass`` (m/s²), in this order.
+    """``w' = (u - d_q*w*|w| - d_l*w + net_weight - d) / mass`` (m/s²), in this order
+    (:func:`acceleration_source`).
 
     Parameters
     ----------
@@ -88,16 +134,65 @@ def heave_acceleration(
         Linear damping (N s/m) and net weight ``W - B`` (N, positive sinks); ``None`` skips the
         term (bit-for-bit the paper's Eq. 11 when both are ``None``).
     """
-    acc = u - d_q * w * abs(w)  # type: ignore[operator]  # builtin abs: arrays and floats
-    if d_l is not None:
-        acc = acc - d_l * w
-    if net_weight is not None:
-        acc = acc + net_weight
-    return (acc - d) / mass
+    acc = _ACCEL[d_l is not None, net_weight is not None]
+    out: Value = acc(w, u, d, mass, d_q, d_l, net_weight)
+    return out
+
+
+#: ``slopes(stage, time, states) -> (lines, slopes)``: the lines computing the slopes of RK4 stage
+#: ``stage`` (1..4) at the time expression ``time`` from the stage-state names ``states``, and the
+#: slope expressions (names), one per state component.
+Slopes: TypeAlias = Callable[[int, str, tuple[str, ...]], tuple[list[str], tuple[str, ...]]]
+
+
+def rk4_source(
+    names: tuple[str, ...], frozen: int, slopes: Slopes, indent: str = "    "
+) -> list[str]:
+    """The lines of one classical RK4 step of ``h`` from ``t`` of the state named ``names``: the one
+    writing of the scheme.
+
+    ``h2 = 0.5*h``, ``h6 = h/6``, stages at ``t, t+h2, t+h2, t+h``, stage states ``x + h2*k1``,
+    ``x + h2*k2``, ``x + h*k3``, then ``x ← x + h6*(k1 + 2*k2 + 2*k3 + k4)`` componentwise (the
+    names are rebound to the new state). The first ``frozen`` components enter every stage at their
+    start value (components no slope depends on). :func:`rk4` (any right-hand side ``f``) and the
+    simulator's :class:`~fuzzysmc.plants.depth.HeaveBatch` (the model's slopes inlined) are both
+    compiled from these lines.
+    """
+    out = [f"{indent}h2 = 0.5 * h", f"{indent}h6 = h / 6.0"]
+    times = ("t", "t + h2", "t + h2", "t + h")
+    coef = ("h2", "h2", "h")
+    states, ks = names, []
+    for s in range(4):
+        lines, k = slopes(s + 1, times[s], states)
+        out += [indent + line for line in lines]
+        ks.append(k)
+        if s < 3:
+            nxt = list(names[:frozen])
+            for i in range(frozen, len(names)):
+                name = f"{names[i]}_{s + 2}"
+                out.append(f"{indent}{name} = {names[i]} + {coef[s]} * {k[i]}")
+                nxt.append(name)
+            states = tuple(nxt)
+    for i, x in enumerate(names):
+        k1, k2, k3, k4 = (k[i] for k in ks)
+        out.append(f"{indent}{x} = {x} + h6 * ({k1} + 2.0 * {k2} + 2.0 * {k3} + {k4})")
+    return out
+
+
+def _generic_slopes(n: int) -> Slopes:
+    def slopes(stage: int, time: str, states: tuple[str, ...]) -> tuple[list[str], tuple[str, ...]]:
+        ks = tuple(f"k{stage}_{i}" for i in range(n))
+        return [f"{', '.join(ks)}, = f({time}, ({', '.join(states)},))"], ks
+
+    return slopes
+
+
+_GENERIC: dict[tuple[int, int], Callable[[Rhs, float, State, float], State]] = {}
 
 
 def rk4(f: Rhs, t: float, x: State, h: float, frozen: int = 0) -> State:
-    """The one classical RK4 step of ``h`` (s) of ``x' = f(t, x)`` from ``t``.
+    """The classical RK4 step of ``h`` (s) of ``x' = f(t, x)`` from ``t``, compiled from
+    :func:`rk4_source` (once per state length and ``frozen``).
 
     ``h2 = 0.5*h``, ``h6 = h/6``, stages at ``t, t+h2, t+h2, t+h``, stage states ``x + h2*k1``,
     ``x + h2*k2``, ``x + h*k3`` and ``x ← x + h6*(k1 + 2*k2 + 2*k3 + k4)`` componentwise.
@@ -106,13 +201,15 @@ def rk4(f: Rhs, t: float, x: State, h: float, frozen: int = 0) -> State:
     of their stage states, for components no slope depends on (the depth, when the acceleration
     does not depend on it): the result is the same, without computing stage states nobody reads.
     """
-    h2, h6 = 0.5 * h, h / 6.0
-    n = len(x)
-    k1 = f(t, x)
-    k2 = f(t + h2, x[:frozen] + tuple(x[i] + h2 * k1[i] for i in range(frozen, n)))
-    k3 = f(t + h2, x[:frozen] + tuple(x[i] + h2 * k2[i] for i in range(frozen, n)))
-    k4 = f(t + h, x[:frozen] + tuple(x[i] + h * k3[i] for i in range(frozen, n)))
-    return tuple(x[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in range(n))
+    key = (len(x), frozen)
+    step = _GENERIC.get(key)
+    if step is None:
+        names = tuple(f"x{i}" for i in range(len(x)))
+        lines = ["def step(f, t, x, h):", f"    {', '.join(names)}, = x"]
+        lines += rk4_source(names, frozen, _generic_slopes(len(x)))
+        lines.append(f"    return ({', '.join(names)},)")
+        step = _GENERIC[key] = compile_function(lines, "step")
+    return step(f, t, x, h)
 
 
 def terminal_speed_n(u: float, d_l: float, d_q: float, net_weight: float = 0.0) -> float:

@@ -74,6 +74,7 @@ class UserHeaveBatch(HeaveBatch):
                 )
         super().__init__(plants, disturbances, tau)
         self.model = model
+        self.fused = False  # advance() steps through this rk4
 
     def _acc(self, t: float, z: FloatArray, w: FloatArray, u: FloatArray, held: Held) -> FloatArray:
         a = np.asarray(self.model.acceleration(t, z, w, u, self.force(t, held.d)), dtype=np.float64)
