@@ -31,12 +31,13 @@ non-finite (overflow), the run re-initialises at its next call with a finite rea
 from __future__ import annotations
 
 import math
-from typing import Literal, Protocol, runtime_checkable
+from typing import Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.control.smc import NominalModel
+from fuzzysmc.xp import ARRAYS, FLOATS, namespace
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -74,6 +75,16 @@ def _check_dt(dt: float) -> float:
     return float(dt)
 
 
+def _zeros(n_runs: int, floats: bool) -> FloatArray:
+    """The zero state of ``n_runs`` runs: ``0.0`` for one run on floats."""
+    return 0.0 if floats else np.zeros(n_runs)  # type: ignore[return-value]
+
+
+def _falses(n_runs: int, floats: bool) -> BoolArray:
+    """The all-false flags of ``n_runs`` runs: ``False`` for one run on floats."""
+    return False if floats else np.zeros(n_runs, dtype=bool)  # type: ignore[return-value]
+
+
 def _waiting(
     ready: BoolArray, ok: BoolArray, z_hat: FloatArray, w_hat: FloatArray
 ) -> tuple[FloatArray, FloatArray, BoolArray, BoolArray]:
@@ -82,11 +93,12 @@ def _waiting(
     Returns ``(z_hat, w_hat, waiting, ready_next)``; ``ready_next`` drops the runs whose estimate is
     not finite (they re-initialise at their next finite reading).
     """
-    waiting = ~(ready | ok)
-    if waiting.any():
-        z_hat = np.where(waiting, np.nan, z_hat)
-        w_hat = np.where(waiting, np.nan, w_hat)
-    ready_next = ~waiting & np.isfinite(z_hat) & np.isfinite(w_hat)
+    xp = namespace(z_hat)
+    waiting = xp.not_(ready | ok)
+    if xp.any(waiting):
+        z_hat = xp.where(waiting, np.nan, z_hat)
+        w_hat = xp.where(waiting, np.nan, w_hat)
+    ready_next = xp.not_(waiting) & xp.isfinite(z_hat) & xp.isfinite(w_hat)
     return z_hat, w_hat, waiting, ready_next
 
 
@@ -105,36 +117,41 @@ class DifferenceEstimator:
 
     def __init__(self, dt: float) -> None:
         self.dt = _check_dt(dt)
+        self._xp: Any = ARRAYS
         self._ready = np.zeros(0, dtype=bool)
         self._y = np.zeros(0)
         self._w = np.zeros(0)
         self._age = np.zeros(0)
 
-    def reset(self, n_runs: int) -> None:
-        """Forget the previous samples."""
-        self._ready = np.zeros(n_runs, dtype=bool)
-        self._y = np.zeros(n_runs)
-        self._w = np.zeros(n_runs)
-        self._age = np.zeros(n_runs)
+    #: ``update`` also takes floats for one run (``reset(1, floats=True)``).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Forget the previous samples (one run on floats with ``floats``)."""
+        self._xp = FLOATS if floats else ARRAYS
+        zero = _zeros(n_runs, floats)
+        self._ready = _falses(n_runs, floats)
+        self._y = self._w = self._age = zero
 
     def update(
         self, y: FloatArray, fresh: BoolArray, u: FloatArray
     ) -> tuple[FloatArray, FloatArray, dict[str, FloatArray]]:
         """One control period (``u`` is unused)."""
-        ok = np.isfinite(y)
+        xp = self._xp
+        ok = xp.isfinite(y)
         ready = self._ready
         use = ready & fresh & ok
         age = self._age + 1.0
         w_new = (y - self._y) / (age * self.dt)
-        self._w = np.where(use, w_new, self._w)
-        self._y = np.where(use, y, self._y)
-        self._age = np.where(use, 0.0, age)
-        if not ready.all():
-            init = ~ready & ok
-            self._y = np.where(init, y, self._y)
-            self._w = np.where(init, 0.0, self._w)
-            self._age = np.where(init, 0.0, self._age)
-        z_hat, w_hat, _, self._ready = _waiting(ready, ok, self._y.copy(), self._w.copy())
+        self._w = xp.where(use, w_new, self._w)
+        self._y = xp.where(use, y, self._y)
+        self._age = xp.where(use, 0.0, age)
+        if not xp.all(ready):
+            init = xp.not_(ready) & ok
+            self._y = xp.where(init, y, self._y)
+            self._w = xp.where(init, 0.0, self._w)
+            self._age = xp.where(init, 0.0, self._age)
+        z_hat, w_hat, _, self._ready = _waiting(ready, ok, xp.copy(self._y), xp.copy(self._w))
         return z_hat, w_hat, {}
 
 
@@ -192,37 +209,43 @@ class LevantDifferentiator:
         )
         self.c1 = self.lambda1 * math.sqrt(self.lipschitz)
         self.c0 = self.lambda0 * self.lipschitz
+        self._xp: Any = ARRAYS
         self._ready = np.zeros(0, dtype=bool)
         self._z0 = self._z1 = self._v = self._a = np.zeros(0)
 
-    def reset(self, n_runs: int) -> None:
-        """Forget the state."""
-        self._ready = np.zeros(n_runs, dtype=bool)
-        self._z0 = self._z1 = self._v = self._a = np.zeros(n_runs)
+    #: ``update`` also takes floats for one run (``reset(1, floats=True)``).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Forget the state (one run on floats with ``floats``)."""
+        self._xp = FLOATS if floats else ARRAYS
+        self._ready = _falses(n_runs, floats)
+        self._z0 = self._z1 = self._v = self._a = _zeros(n_runs, floats)
 
     def update(
         self, y: FloatArray, fresh: BoolArray, u: FloatArray
     ) -> tuple[FloatArray, FloatArray, dict[str, FloatArray]]:
         """One control period (``u`` is unused)."""
-        ok = np.isfinite(y)
+        xp = self._xp
+        ok = xp.isfinite(y)
         ready = self._ready
         use = fresh & ok
         dt = self.dt
         self._z0 = self._z0 + dt * (self._z1 + self._v)
         self._z1 = self._z1 + dt * self._a
         e = self._z0 - y
-        sg = np.sign(e)
-        self._v = np.where(use, -(self.c1 * np.sqrt(np.abs(e))) * sg, self._v)
-        self._a = np.where(use, -self.c0 * sg, self._a)
-        innov = np.where(use, -e, np.nan)
-        if not ready.all():
-            init = ~ready & ok
-            self._z0 = np.where(init, y, self._z0)
-            self._z1 = np.where(init, 0.0, self._z1)
-            self._v = np.where(init, 0.0, self._v)
-            self._a = np.where(init, 0.0, self._a)
-            innov = np.where(ready, innov, np.nan)
-        z_hat, w_hat, _, self._ready = _waiting(ready, ok, self._z0.copy(), self._z1.copy())
+        sg = xp.sign(e)
+        self._v = xp.where(use, -(self.c1 * xp.sqrt(abs(e))) * sg, self._v)
+        self._a = xp.where(use, -self.c0 * sg, self._a)
+        innov = xp.where(use, -e, np.nan)
+        if not xp.all(ready):
+            init = xp.not_(ready) & ok
+            self._z0 = xp.where(init, y, self._z0)
+            self._z1 = xp.where(init, 0.0, self._z1)
+            self._v = xp.where(init, 0.0, self._v)
+            self._a = xp.where(init, 0.0, self._a)
+            innov = xp.where(ready, innov, np.nan)
+        z_hat, w_hat, _, self._ready = _waiting(ready, ok, xp.copy(self._z0), xp.copy(self._z1))
         return z_hat, w_hat, {"est_innovation": innov}
 
 
@@ -271,43 +294,50 @@ class _Kalman3:
         self.r = float(noise_std) ** 2
         self.p11_0 = float(init_std_w) ** 2
         self.p22_0 = float(init_std_x2) ** 2
+        self._xp: Any = ARRAYS
         self._ready = np.zeros(0, dtype=bool)
         z = np.zeros(0)
         self.x0 = self.x1 = self.x2 = z
         self.p00 = self.p01 = self.p02 = self.p11 = self.p12 = self.p22 = z
 
-    def reset(self, n_runs: int) -> None:
-        """Forget the state."""
-        self._ready = np.zeros(n_runs, dtype=bool)
-        z = np.zeros(n_runs)
+    #: ``update`` also takes floats for one run (``reset(1, floats=True)``).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Forget the state (one run on floats with ``floats``)."""
+        self._xp = FLOATS if floats else ARRAYS
+        self._ready = _falses(n_runs, floats)
+        z = _zeros(n_runs, floats)
         self.x0 = self.x1 = self.x2 = z
         self.p00 = self.p01 = self.p02 = self.p11 = self.p12 = self.p22 = z
 
     def _init(self, y: FloatArray, init: BoolArray) -> None:
         """First-call state of the runs in ``init``: ``x = (y, 0, 0)``, ``P = diag(R, P11, P22)``."""
-        self.x0 = np.where(init, y, self.x0)
-        self.x1 = np.where(init, 0.0, self.x1)
-        self.x2 = np.where(init, 0.0, self.x2)
-        self.p00 = np.where(init, self.r, self.p00)
-        self.p01 = np.where(init, 0.0, self.p01)
-        self.p02 = np.where(init, 0.0, self.p02)
-        self.p11 = np.where(init, self.p11_0, self.p11)
-        self.p12 = np.where(init, 0.0, self.p12)
-        self.p22 = np.where(init, self.p22_0, self.p22)
+        xp = self._xp
+        self.x0 = xp.where(init, y, self.x0)
+        self.x1 = xp.where(init, 0.0, self.x1)
+        self.x2 = xp.where(init, 0.0, self.x2)
+        self.p00 = xp.where(init, self.r, self.p00)
+        self.p01 = xp.where(init, 0.0, self.p01)
+        self.p02 = xp.where(init, 0.0, self.p02)
+        self.p11 = xp.where(init, self.p11_0, self.p11)
+        self.p12 = xp.where(init, 0.0, self.p12)
+        self.p22 = xp.where(init, self.p22_0, self.p22)
 
     def _finish(
         self, y: FloatArray, ok: BoolArray, innov: FloatArray, nis: FloatArray, x2_name: str
     ) -> tuple[FloatArray, FloatArray, dict[str, FloatArray]]:
         """Initialise the runs that need it, then the outputs and signals of this call."""
+        xp = self._xp
         ready = self._ready
-        if not ready.all():
-            self._init(y, ~ready & ok)
-            innov = np.where(ready, innov, np.nan)
-            nis = np.where(ready, nis, np.nan)
-        z_hat, w_hat, waiting, self._ready = _waiting(ready, ok, self.x0.copy(), self.x1.copy())
+        if not xp.all(ready):
+            self._init(y, xp.not_(ready) & ok)
+            innov = xp.where(ready, innov, np.nan)
+            nis = xp.where(ready, nis, np.nan)
+        z_hat, w_hat, waiting, self._ready = _waiting(ready, ok, xp.copy(self.x0), xp.copy(self.x1))
         signals = self._signals(innov, nis, x2_name)
-        if waiting.any():
-            signals = {name: np.where(waiting, np.nan, v) for name, v in signals.items()}
+        if xp.any(waiting):
+            signals = {name: xp.where(waiting, np.nan, v) for name, v in signals.items()}
         return z_hat, w_hat, signals
 
     def _predict_cov(
@@ -332,28 +362,30 @@ class _Kalman3:
         self.p22 = p22 + q[5]
 
     def _correct(self, y: FloatArray, fresh: BoolArray) -> tuple[FloatArray, FloatArray]:
+        xp = self._xp
         p00, p01, p02, p11, p12, p22 = self.p00, self.p01, self.p02, self.p11, self.p12, self.p22
         nu = y - self.x0
         s = p00 + self.r
         k0, k1, k2 = p00 / s, p01 / s, p02 / s
-        self.x0 = np.where(fresh, self.x0 + k0 * nu, self.x0)
-        self.x1 = np.where(fresh, self.x1 + k1 * nu, self.x1)
-        self.x2 = np.where(fresh, self.x2 + k2 * nu, self.x2)
-        self.p00 = np.where(fresh, p00 - k0 * p00, p00)
-        self.p01 = np.where(fresh, p01 - k0 * p01, p01)
-        self.p02 = np.where(fresh, p02 - k0 * p02, p02)
-        self.p11 = np.where(fresh, p11 - k1 * p01, p11)
-        self.p12 = np.where(fresh, p12 - k1 * p02, p12)
-        self.p22 = np.where(fresh, p22 - k2 * p02, p22)
-        nis = np.where(fresh, nu * nu / s, np.nan)
-        return np.where(fresh, nu, np.nan), nis
+        self.x0 = xp.where(fresh, self.x0 + k0 * nu, self.x0)
+        self.x1 = xp.where(fresh, self.x1 + k1 * nu, self.x1)
+        self.x2 = xp.where(fresh, self.x2 + k2 * nu, self.x2)
+        self.p00 = xp.where(fresh, p00 - k0 * p00, p00)
+        self.p01 = xp.where(fresh, p01 - k0 * p01, p01)
+        self.p02 = xp.where(fresh, p02 - k0 * p02, p02)
+        self.p11 = xp.where(fresh, p11 - k1 * p01, p11)
+        self.p12 = xp.where(fresh, p12 - k1 * p02, p12)
+        self.p22 = xp.where(fresh, p22 - k2 * p02, p22)
+        nis = xp.where(fresh, nu * nu / s, np.nan)
+        return xp.where(fresh, nu, np.nan), nis
 
     def _signals(self, innov: FloatArray, nis: FloatArray, x2_name: str) -> dict[str, FloatArray]:
+        xp = self._xp
         return {
             "est_innovation": innov,
             "est_nis": nis,
-            x2_name: self.x2.copy(),
-            "est_w_std": np.sqrt(self.p11),
+            x2_name: xp.copy(self.x2),
+            "est_w_std": xp.sqrt(self.p11),
         }
 
 
@@ -377,6 +409,9 @@ class KalmanCA(_Kalman3):
         Initial standard deviations of ``w`` (m/s) and ``a`` (m/s²).
     """
 
+    #: ``update`` also takes floats for one run (``reset(1, floats=True)``).
+    accepts_floats = True
+
     def __init__(
         self,
         dt: float,
@@ -395,7 +430,8 @@ class KalmanCA(_Kalman3):
         self, y: FloatArray, fresh: BoolArray, u: FloatArray
     ) -> tuple[FloatArray, FloatArray, dict[str, FloatArray]]:
         """One control period (``u`` is unused)."""
-        ok = np.isfinite(y)
+        xp = self._xp
+        ok = xp.isfinite(y)
         t = self.dt
         c = 0.5 * t * t
         self.x0 = self.x0 + t * self.x1 + c * self.x2
@@ -436,6 +472,9 @@ class ModelKalman(_Kalman3):
         Initial standard deviations of ``w`` (m/s) and ``b`` (m/s²).
     """
 
+    #: ``update`` also takes floats for one run (``reset(1, floats=True)``).
+    accepts_floats = True
+
     def __init__(
         self,
         dt: float,
@@ -470,15 +509,16 @@ class ModelKalman(_Kalman3):
         self, y: FloatArray, fresh: BoolArray, u: FloatArray
     ) -> tuple[FloatArray, FloatArray, dict[str, FloatArray]]:
         """One control period with the previous period's command ``u`` (N; non-finite counts as 0)."""
-        ok = np.isfinite(y)
-        if not np.isfinite(u).all():
-            u = np.where(np.isfinite(u), u, 0.0)
+        xp = self._xp
+        ok = xp.isfinite(y)
+        if not xp.all(xp.isfinite(u)):
+            u = xp.where(xp.isfinite(u), u, 0.0)
         t = self.dt
         c = 0.5 * t * t
         nm = self.nominal
         w = self.x1
         a = (u - nm.force(w) - nm.disturbance) / nm.mass + self.x2
-        jac = (-2.0 * nm.damping / nm.mass) * np.abs(w)
+        jac = (-2.0 * nm.damping / nm.mass) * abs(w)
         if nm.linear_damping != 0.0:
             jac = jac - nm.linear_damping / nm.mass
         self.x0 = self.x0 + t * w + c * a

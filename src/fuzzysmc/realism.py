@@ -12,7 +12,7 @@ without them.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,6 +21,7 @@ from fuzzysmc.plants.actuator import apply_deadband, apply_thrust_map
 from fuzzysmc.plants.depth import Held
 from fuzzysmc.plants.sensors import DepthSensor, quantise
 from fuzzysmc.runspec import RunSpec, Timing
+from fuzzysmc.xp import ARRAYS, FLOATS
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -71,6 +72,7 @@ class RealismBatch:
     def __init__(self, runs: Sequence[RunSpec], timing: Timing, *, with_estimator: bool) -> None:
         n = len(runs)
         self.n_runs = n
+        self.xp: Any = ARRAYS  # FLOATS after use_floats()
         self.rows = np.arange(n)
         n_steps, sub, h = timing.n_steps, timing.substeps, timing.h
         n_sub = n_steps * sub
@@ -164,6 +166,29 @@ class RealismBatch:
                 [d.delta_buoyancy if d is not None else 0.0 for d in drops], dtype=np.float64
             )
 
+    def use_floats(self) -> None:
+        """Hold the one run of the batch as Python floats (and lists of its samples): the same
+        methods then take and return floats (:mod:`fuzzysmc.xp`), with the same bits."""
+        if self.n_runs != 1:
+            raise ValueError(f"floats hold one run, not {self.n_runs}")
+        self.xp = FLOATS
+        if self.with_sensor:
+            self.decimation = int(self.decimation[0])  # type: ignore[assignment]
+            self.sensor_noise = self.sensor_noise[0].tolist()
+            self.sensor_bias = float(self.sensor_bias[0])  # type: ignore[assignment]
+            self.sensor_q = float(self.sensor_q[0])  # type: ignore[assignment]
+        self.deadband = float(self.deadband[0])  # type: ignore[assignment]
+        if self.any_waves:
+            self.wave_amp, self.wave_omega = self.wave_amp[0], self.wave_omega[0]
+            self.wave_k, self.wave_phase = self.wave_k[0], self.wave_phase[0]
+        if self.any_current:
+            self.current_hold = int(self.current_hold[0])  # type: ignore[assignment]
+            self.current = self.current[0].tolist()
+        if self.any_drop:
+            self.drop_substep = int(self.drop_substep[0])  # type: ignore[assignment]
+            self.drop_mass = float(self.drop_mass[0])  # type: ignore[assignment]
+            self.drop_force = float(self.drop_force[0])  # type: ignore[assignment]
+
     @property
     def any_plant(self) -> bool:
         """True when the plant model itself changes (waves, current or payload drop)."""
@@ -172,10 +197,12 @@ class RealismBatch:
     # ----------------------------------------------------------------------------------------------
     def measure(self, k: int, z: FloatArray, y_prev: FloatArray) -> Reading:
         """Sensor readings at control step ``k``; ``y`` is held where not fresh."""
+        xp = self.xp
         fresh = (k % self.decimation) == 0
         j = k // self.decimation
-        raw = z + self.sensor_bias + self.sensor_noise[self.rows, j]
-        y = np.where(fresh, quantise(raw, self.sensor_q), y_prev)
+        noise = self.sensor_noise[j] if xp.scalar else self.sensor_noise[self.rows, j]
+        raw = z + self.sensor_bias + noise
+        y = xp.where(fresh, quantise(raw, self.sensor_q), y_prev)
         return Reading(y, fresh)
 
     def thrust(self, u_s: FloatArray) -> FloatArray:
@@ -183,6 +210,10 @@ class RealismBatch:
         if not self.any_thruster:
             return u_s
         out = apply_deadband(u_s, self.deadband)
+        if self.xp.scalar:  # one run: its map, if any
+            for table, _ in self.map_groups:
+                out = apply_thrust_map(out, table)
+            return out
         if self.map_groups:
             out = out.copy()
             for table, idx in self.map_groups:
@@ -195,13 +226,14 @@ class RealismBatch:
         Summed sequentially in component order (``cumsum``, not numpy's pairwise ``sum``), the
         order the C runtime uses, so that both backends round the sum alike.
         """
-        zz = np.maximum(z, 0.0)[:, None]
+        xp = self.xp
+        zz = xp.column(xp.maximum(z, 0.0))
         terms = (
             self.wave_amp
             * np.exp(-self.wave_k * zz)
             * np.cos(self.wave_omega * t + self.wave_phase)
         )
-        out: FloatArray = np.cumsum(terms, axis=1)[:, -1]
+        out: FloatArray = xp.as_float(np.cumsum(terms, axis=-1)[..., -1])
         return out
 
     def held(self, j: int, t: float, z: FloatArray, noise_now: FloatArray) -> Held:
@@ -211,6 +243,7 @@ class RealismBatch:
         [j >= j_drop]`` (kg) or ``None``, and ``v_c`` the current sample ``v_{j // hold}`` (m/s) or
         ``None``.
         """
+        xp = self.xp
         d_held = noise_now
         m_off: FloatArray | None = None
         v_c: FloatArray | None = None
@@ -218,8 +251,9 @@ class RealismBatch:
             d_held = d_held + self.wave_force(t, z)
         if self.any_drop:
             on = j >= self.drop_substep
-            d_held = d_held + np.where(on, self.drop_force, 0.0)
-            m_off = np.where(on, self.drop_mass, 0.0)
+            d_held = d_held + xp.where(on, self.drop_force, 0.0)
+            m_off = xp.where(on, self.drop_mass, 0.0)
         if self.any_current:
-            v_c = self.current[self.rows, j // self.current_hold]
+            n = j // self.current_hold
+            v_c = self.current[n] if xp.scalar else self.current[self.rows, n]
         return Held(d_held, m_off, v_c)

@@ -7,10 +7,12 @@ one NumPy pass per step. A diverging run (non-finite state or ``|z| > depth_limi
 it never raises inside the loop. Non-finite values follow ``docs/architecture.md``
 ("Non-finite values").
 
-A single run without an estimator, a thruster curve, waves, a current or a payload drop runs the
-same loop on plain Python floats (:mod:`fuzzysmc.xp`: NumPy's per-call cost would be most of the
-time of arrays of one element); so does the controller when its class accepts floats (``accepts_floats``:
-SMC and the fuzzy-tuned SMC), else it is stepped on arrays of one run. The results are the same bits.
+A single run (of the heave model: a user plant stays on arrays) runs the same loop on plain
+Python floats (:mod:`fuzzysmc.xp`: NumPy's per-call cost would be most of the time of arrays of one
+element): the plant, the realism parts (:meth:`~fuzzysmc.realism.RealismBatch.use_floats`) and the
+built-in controllers and estimators are written once over ``xp``. A controller or estimator whose
+class does not accept floats (``accepts_floats``) is stepped on arrays of one run (an estimator that
+does not: the run goes on arrays). The results are the same bits.
 
 The models that run are those of :mod:`fuzzysmc.plants` (:class:`~fuzzysmc.plants.depth.HeaveBatch`
 integrates with the one RK4 of :mod:`fuzzysmc.plants.heave` and clamps at the surface) and
@@ -110,15 +112,9 @@ class _OnArrays:
         return as_float(u), {name: as_float(v) for name, v in sig.items()} if sig else {}
 
 
-def _on_floats(runs: Sequence[RunSpec], ext: RealismBatch, estimator: Estimator | None) -> bool:
-    """Whether the batch runs on floats: one run, none of the parts that only exist on arrays."""
-    return (
-        len(runs) == 1
-        and estimator is None
-        and not ext.any_plant
-        and not ext.any_thruster
-        and not runs[0].plant.surface
-    )
+def _on_floats(runs: Sequence[RunSpec], estimator: Estimator | None) -> bool:
+    """Whether the batch runs on floats: one run, and no estimator that takes arrays only."""
+    return len(runs) == 1 and (estimator is None or accepts_floats(estimator))
 
 
 class _Log:
@@ -217,14 +213,16 @@ def simulate_runs(
         return []
     n_steps, sub, h, dt = timing.n_steps, timing.substeps, timing.h, timing.dt
     ext = RealismBatch(runs, timing, with_estimator=estimator is not None)
-    scalar = plant_model is None and _on_floats(runs, ext, estimator)
+    scalar = plant_model is None and _on_floats(runs, estimator)
     if floats is not None:
         if floats and not scalar:
             raise ValueError(
-                "floats=True needs one run of the heave model without an estimator, thruster "
-                "curve, waves, current, payload drop or surface"
+                "floats=True needs one run of the heave model (no user plant) and no estimator "
+                "that takes arrays only"
             )
         scalar = floats
+    if scalar:
+        ext.use_floats()
     xp = FLOATS if scalar else ARRAYS
     held_noise = _Noise(runs, timing, noise)
     if not scalar:
@@ -277,9 +275,12 @@ def simulate_runs(
             ctrl = _OnArrays(controller)
     ref_zk, ref_vk, ref_ak = refs
     if estimator is not None:
-        estimator.reset(n_runs)
-    y_meas = np.zeros(n_runs)
-    surfaced = np.zeros(n_runs) if plant.any_surface else None
+        if scalar:
+            estimator.reset(1, floats=True)  # type: ignore[call-arg]
+        else:
+            estimator.reset(n_runs)
+    y_meas = col([0.0] * n_runs)
+    surfaced = col([0.0] * n_runs) if plant.any_surface else None
 
     sample, ext_held, rk4, plant_parts = held_noise.sample, ext.held, plant.rk4, ext.any_plant
     advance = plant.advance
@@ -296,7 +297,7 @@ def simulate_runs(
                 log.trace("z_hat", k, z_in)
                 log.trace("w_hat", k, w_in)
                 sig = dict(est_sig)
-                u_c, ctrl_sig = controller.step(t, z_in, w_in, ref)
+                u_c, ctrl_sig = ctrl.step(t, z_in, w_in, ref)
                 sig.update(ctrl_sig)
             else:
                 u_c, sig = ctrl.step(t, z, w, ref)
@@ -330,7 +331,7 @@ def simulate_runs(
             log.signal(k, sig)
             held, noise_j, sub_loop = held0, noise0, sub
             if surfaced is not None:
-                surfaced = np.zeros(n_runs)
+                surfaced = col([0.0] * n_runs)
             elif not plant_parts and held_noise.same(j0, sub):  # 4. the same held parts
                 z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
                 sub_loop = 0
@@ -344,7 +345,7 @@ def simulate_runs(
                 if surfaced is not None:  # the surface: z >= 0 after each sub-step (arrays)
                     z, w, hit = plant.clamp_surface(z, w)
                     if hit is not None:
-                        surfaced = np.where(hit, 1.0, surfaced)
+                        surfaced = xp.where(hit, 1.0, surfaced)
             bad = active & xp.not_(xp.isfinite(z) & xp.isfinite(w) & (abs(z) <= limit))
             if xp.any(bad):  # 6. divergence: the run stops, its later samples stay NaN
                 n_valid = xp.where(bad, k + 1, n_valid)

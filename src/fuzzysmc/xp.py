@@ -11,7 +11,8 @@ against the C backend):
   (x86-64, glibc; the parity tests check it on the machine they run on), but ``tanh`` does not, so
   :data:`FLOATS` takes it from NumPy;
 * ``maximum``/``minimum`` follow NumPy's choice between equal operands of opposite sign (the second
-  operand), ``sign(±0) = 0``.
+  operand) and propagate NaN, ``sign(±0) = 0``, ``sqrt`` of a negative number is NaN and ``floor``
+  returns a float (as NumPy's).
 
 :func:`namespace` picks the namespace of a value: :data:`FLOATS` for a Python ``float``, else
 :data:`ARRAYS`.
@@ -39,6 +40,18 @@ class Arrays:
     sign = staticmethod(np.sign)
     where = staticmethod(np.where)
     isfinite = staticmethod(np.isfinite)
+    sqrt = staticmethod(np.sqrt)
+    floor = staticmethod(np.floor)
+
+    @staticmethod
+    def copy(x: Any) -> Any:
+        """A copy of ``x`` (the caller may keep it while ``x`` changes)."""
+        return np.array(x, dtype=np.float64, copy=True)
+
+    @staticmethod
+    def column(x: Any) -> Any:
+        """``x[:, None]``: one row per run, to broadcast against ``(n_runs, m)`` tables."""
+        return x[:, None]
 
     @staticmethod
     def clip(x: Any, lo: float, hi: float) -> Any:
@@ -91,13 +104,33 @@ class Floats:
 
     @staticmethod
     def maximum(a: float, b: float) -> float:
-        """``np.maximum`` of two non-NaN floats (``b`` when equal)."""
-        return a if a > b else b
+        """``np.maximum``: ``b`` when equal, NaN when either is NaN."""
+        return a if a > b or a != a else b
 
     @staticmethod
     def minimum(a: float, b: float) -> float:
-        """``np.minimum`` of two non-NaN floats (``b`` when equal)."""
-        return a if a < b else b
+        """``np.minimum``: ``b`` when equal, NaN when either is NaN."""
+        return a if a < b or a != a else b
+
+    @staticmethod
+    def sqrt(x: float) -> float:
+        """``np.sqrt``: NaN for a negative number (IEEE square root, correctly rounded)."""
+        return math.sqrt(x) if x >= 0.0 else math.nan
+
+    @staticmethod
+    def floor(x: float) -> float:
+        """``np.floor`` as a float (``±inf`` and NaN unchanged)."""
+        return float(math.floor(x)) if math.isfinite(x) else x
+
+    @staticmethod
+    def copy(x: float) -> float:
+        """``x`` (a float does not change)."""
+        return x
+
+    @staticmethod
+    def column(x: float) -> float:
+        """``x``: one run broadcasts as it is."""
+        return x
 
     @staticmethod
     def sign(x: float) -> float:

@@ -38,12 +38,23 @@ VARIANT = {
 
 
 def _both(sc: fuzzysmc.Scenario, controller: object = None) -> tuple[Result, Result]:
+    """The scenario's run on floats and on arrays, each with a fresh controller and estimator."""
     timing = sc.simulation.timing
     spec = run_spec(sc)
     out = []
     for floats in (True, False):
         ctrl = controller if controller is not None else build_controller(sc.controller, timing.dt)
-        out.append(simulate_runs(ctrl, [spec], timing, phi=sc.controller.phi, floats=floats)[0])  # type: ignore[arg-type]
+        est = build_estimator(sc.estimator, sc.sensor, sc.controller.nominal, timing.dt)
+        out.append(
+            simulate_runs(
+                ctrl,  # type: ignore[arg-type]
+                [spec],
+                timing,
+                phi=sc.controller.phi,
+                floats=floats,
+                estimator=est,
+            )[0]
+        )
     return out[0], out[1]
 
 
@@ -58,15 +69,10 @@ def _assert_same_bits(a: Result, b: Result) -> None:
 
 @pytest.mark.parametrize("name", sorted(fuzzysmc.list_scenarios()))
 def test_shipped_scenario_floats_equal_arrays(name: str) -> None:
+    """Every shipped scenario (every controller, estimator, sensor, waves, current, payload drop,
+    thruster curve and surface among them) gives the same bits on both paths."""
     sc = fuzzysmc.load_scenario(name, overrides={"simulation.t_final": 8.0})
-    dt = sc.simulation.dt
-    if build_estimator(sc.estimator, sc.sensor, sc.controller.nominal, dt) is not None:
-        pytest.skip(f"{name}: an estimator runs (arrays only)")
-    try:
-        a, b = _both(sc)
-    except ValueError as exc:  # a part that exists on arrays only (estimator, waves, ...)
-        assert "floats=True" in str(exc)
-        pytest.skip(f"{name}: runs on arrays only")
+    a, b = _both(sc)
     _assert_same_bits(a, b)
 
 
@@ -86,6 +92,46 @@ def test_variant_floats_equal_arrays(error: str, gating: str, switching: str) ->
         }
     )
     _assert_same_bits(*_both(fuzzysmc.load_scenario("paper_case2_fsmc_all", overrides=over)))
+
+
+PARTS = {
+    "pid": ("paper_case1_smc", {"controller.kind": "pid"}),
+    "super_twisting": ("paper_case1_smc", {"controller.kind": "super_twisting"}),
+    "integral_smc": ("paper_case1_smc", {"controller.kind": "integral_smc"}),
+    "cascaded": ("paper_case1_smc", {"controller.kind": "cascaded", "actuator.thrust_max": 150.0}),
+    "difference": ("paper_case1_smc", {"sensor.rate": 20.0, "estimator.kind": "difference"}),
+    "levant": ("paper_case1_smc", {"sensor.rate": 20.0, "estimator.kind": "levant"}),
+    "kalman": ("suite_sensor_10hz", {"estimator.kind": "kalman"}),
+    "model": ("paper_case1_smc", {"sensor.rate": 20.0, "estimator.kind": "model"}),
+    "fsmc_model": ("paper_case1_fsmc_all", {"sensor.rate": 50.0, "estimator.kind": "model"}),
+    "payload_drop": ("suite_payload_drop", {"plant.payload_drop.time": 2.0}),
+    "surface": ("paper_case1_smc", {"plant.surface": True, "plant.z0": 0.5, "plant.w0": -2.0}),
+    "everything": (
+        "suite_waves",
+        dict(
+            VARIANT,
+            **{
+                "controller.kind": "fsmc",
+                "disturbance.current.sigma": 0.2,
+                "plant.payload_drop.time": 3.0,
+                "actuator.deadband": 3.0,
+                "plant.linear_damping": 20.0,
+                "plant.net_weight": 4.0,
+            },
+        ),
+    ),
+}
+
+
+@pytest.mark.parametrize("part", sorted(PARTS))
+def test_every_part_floats_equal_arrays(part: str) -> None:
+    """Each controller, estimator and realism part on its own (and all at once) gives the same bits
+    on floats as on arrays."""
+    name, over = PARTS[part]
+    sc = fuzzysmc.load_scenario(name, overrides={**over, "simulation.t_final": 6.0})
+    a, b = _both(sc)
+    _assert_same_bits(a, b)
+    assert a.n >= 60
 
 
 class _PD:

@@ -15,10 +15,17 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzysmc.control.base import ErrorConvention, error_sign, finite_inputs, reject
+from fuzzysmc.control.base import (
+    BoolArray,
+    ErrorConvention,
+    error_sign,
+    finite_inputs,
+    reject,
+)
 from fuzzysmc.control.smc import NominalModel
 from fuzzysmc.control.surface import Switching, switch
 from fuzzysmc.reference import RefSample
+from fuzzysmc.xp import namespace
 
 FloatArray = NDArray[np.float64]
 
@@ -80,17 +87,21 @@ class SuperTwistingSMC:
         self.lam0, self.k1, self.k2, self.dt = float(lam), float(k1), float(k2), float(dt)
         self.error: ErrorConvention = error
         self.sigma = error_sign(error)
-        self._v = np.zeros(0)
+        self._v: FloatArray = np.zeros(0)
 
-    def reset(self, n_runs: int) -> None:
-        """Zero the integral term ``v`` of ``n_runs`` runs."""
-        self._v = np.zeros(n_runs)
+    #: ``step`` also takes floats for one run (:mod:`fuzzysmc.control.base`).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Zero the integral term ``v`` of ``n_runs`` runs (one run on floats with ``floats``)."""
+        self._v = 0.0 if floats else np.zeros(n_runs)  # type: ignore[assignment]
 
     def step(
         self, t: float, z: FloatArray, w: FloatArray, ref: RefSample
     ) -> tuple[FloatArray, dict[str, FloatArray]]:
         """Thrust command (N) and signals ``s``, ``s_nom``, ``lam``, ``k``, ``u_eq``, ``u_sw``, ``v``."""
         z, w, ref, bad = finite_inputs(t, z, w, ref)
+        xp = namespace(z)  # arrays, or floats for one run (fuzzysmc.xp)
         sg = self.sigma
         e = sg * (z - ref.z_d)
         e_dot = sg * (w - ref.zd_dot)
@@ -98,21 +109,21 @@ class SuperTwistingSMC:
         s = e_dot + lam * e
         nm = self.nominal
         u_eq = nm.force(w) + nm.disturbance + nm.mass * (ref.zd_ddot - sg * lam * e_dot)
-        sgn = np.sign(s)
+        sgn = xp.sign(s)
         v = self._v
-        u_sw = -sg * ((self.k1 * np.sqrt(np.abs(s))) * sgn + v)
+        u_sw = -sg * ((self.k1 * xp.sqrt(abs(s))) * sgn + v)
         u = u_eq + u_sw
-        rejected = bad | ~np.isfinite(u)
-        self._v = np.where(rejected, v, v + self.dt * self.k2 * sgn)
+        rejected = bad | xp.not_(xp.isfinite(u))
+        self._v = xp.where(rejected, v, v + self.dt * self.k2 * sgn)
         signals = {
             "s": s,
-            "s_nom": s.copy(),
-            "lam": np.full(s.shape, lam),
-            "gamma": np.zeros(s.shape),
-            "k": np.full(s.shape, self.k1),
+            "s_nom": xp.copy(s),
+            "lam": xp.full_like(s, lam),
+            "gamma": xp.full_like(s, 0.0),
+            "k": xp.full_like(s, self.k1),
             "u_eq": u_eq,
             "u_sw": u_sw,
-            "v": v.copy(),
+            "v": xp.copy(v),
         }
         return reject(u, signals, rejected)
 
@@ -172,11 +183,18 @@ class IntegralSMC:
         self.error: ErrorConvention = error
         self.sigma = error_sign(error)
         self.initial: IntegralInit = initial
-        self._integral = np.zeros(0)
-        self._started = np.zeros(0, dtype=bool)
+        self._integral: FloatArray = np.zeros(0)
+        self._started: BoolArray = np.zeros(0, dtype=bool)
 
-    def reset(self, n_runs: int) -> None:
-        """Forget the integral; it is initialised at the next accepted step."""
+    #: ``step`` also takes floats for one run (:mod:`fuzzysmc.control.base`).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Forget the integral; it is initialised at the next accepted step (one run on floats
+        with ``floats``)."""
+        if floats:
+            self._integral, self._started = 0.0, False  # type: ignore[assignment]
+            return
         self._integral = np.zeros(n_runs)
         self._started = np.zeros(n_runs, dtype=bool)
 
@@ -185,15 +203,16 @@ class IntegralSMC:
     ) -> tuple[FloatArray, dict[str, FloatArray]]:
         """Thrust command (N) and signals ``s``, ``s_nom``, ``gamma``, ``u_eq``, ``u_sw``, ``integral``."""
         z, w, ref, bad = finite_inputs(t, z, w, ref)
+        xp = namespace(z)  # arrays, or floats for one run (fuzzysmc.xp)
         sg = self.sigma
         lam = self.lam0
         lam2 = lam * lam
         e = sg * (z - ref.z_d)
         e_dot = sg * (w - ref.zd_dot)
         i_k = self._integral
-        if not self._started.all():  # initialised at the first accepted step
+        if not xp.all(self._started):  # initialised at the first accepted step
             start = -(e_dot + 2.0 * lam * e) / lam2 if self.initial == "zero_surface" else 0.0
-            i_k = np.where(self._started, i_k, start)
+            i_k = xp.where(self._started, i_k, start)
         gamma = lam2 * i_k
         s = e_dot + 2.0 * lam * e + gamma
         nm = self.nominal
@@ -204,18 +223,18 @@ class IntegralSMC:
         )
         u_sw = -sg * self.k0 * switch(s / self.phi, self.switching)
         u = u_eq + u_sw
-        rejected = bad | ~np.isfinite(u)
-        self._integral = np.where(rejected, self._integral, i_k + self.dt * e)
-        self._started = self._started | ~rejected
+        rejected = bad | xp.not_(xp.isfinite(u))
+        self._integral = xp.where(rejected, self._integral, i_k + self.dt * e)
+        self._started = self._started | xp.not_(rejected)
         signals = {
             "s": s,
             "s_nom": e_dot + lam * e,
-            "lam": np.full(s.shape, lam),
+            "lam": xp.full_like(s, lam),
             "gamma": gamma,
-            "k": np.full(s.shape, self.k0),
+            "k": xp.full_like(s, self.k0),
             "u_eq": u_eq,
             "u_sw": u_sw,
-            "integral": i_k.copy(),
+            "integral": xp.copy(i_k),
         }
         return reject(u, signals, rejected)
 
@@ -281,40 +300,44 @@ class CascadedDepthHold:
         self.rate_max, self.u_limit, self.dt = float(rate_max), float(u_limit), float(dt)
         self.feedforward = bool(feedforward)
         self.lam0 = float(lam_nominal)
-        self._integral = np.zeros(0)
+        self._integral: FloatArray = np.zeros(0)
 
-    def reset(self, n_runs: int) -> None:
-        """Zero the rate-loop integrators."""
-        self._integral = np.zeros(n_runs)
+    #: ``step`` also takes floats for one run (:mod:`fuzzysmc.control.base`).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Zero the rate-loop integrators (one run on floats with ``floats``)."""
+        self._integral = 0.0 if floats else np.zeros(n_runs)  # type: ignore[assignment]
 
     def step(
         self, t: float, z: FloatArray, w: FloatArray, ref: RefSample
     ) -> tuple[FloatArray, dict[str, FloatArray]]:
         """Thrust command (N) and signals ``s``, ``s_nom``, ``w_d``, ``integral``, ``u_ff``."""
         z, w, ref, bad = finite_inputs(t, z, w, ref)
+        xp = namespace(z)  # arrays, or floats for one run (fuzzysmc.xp)
         e_p = ref.z_d - z
-        w_d = np.minimum(
-            np.maximum(self.kp_depth * e_p + ref.zd_dot, -self.rate_max), self.rate_max
+        w_d = xp.minimum(
+            xp.maximum(self.kp_depth * e_p + ref.zd_dot, -self.rate_max), self.rate_max
         )
         e_w = w_d - w
         nm = self.nominal
         if self.feedforward:
             u_ff = nm.force(w_d) + nm.disturbance + nm.mass * ref.zd_ddot
         else:
-            u_ff = np.zeros(w.shape)
+            u_ff = xp.full_like(w, 0.0)
         i_k = self._integral
         u_raw = self.kp_rate * e_w + self.ki_rate * i_k + u_ff
-        rejected = bad | ~np.isfinite(u_raw)
+        rejected = bad | xp.not_(xp.isfinite(u_raw))
         wind_up = (u_raw > self.u_limit) & (e_w > 0.0)
         wind_dn = (u_raw < -self.u_limit) & (e_w < 0.0)
-        integrate = ~(wind_up | wind_dn | rejected)
-        self._integral = np.where(integrate, i_k + e_w * self.dt, i_k)
-        u = np.minimum(np.maximum(u_raw, -self.u_limit), self.u_limit)
+        integrate = xp.not_(wind_up | wind_dn | rejected)
+        self._integral = xp.where(integrate, i_k + e_w * self.dt, i_k)
+        u = xp.minimum(xp.maximum(u_raw, -self.u_limit), self.u_limit)
         e_dot = w - ref.zd_dot
         signals = {
             "s": e_dot - self.kp_depth * e_p,
             "s_nom": e_dot - self.lam0 * e_p,
-            "integral": i_k.copy(),  # in the order of the C signals (fsmc_signal_t)
+            "integral": xp.copy(i_k),  # in the order of the C signals (fsmc_signal_t)
             "w_d": w_d,
             "u_ff": u_ff,
         }

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 
 from fuzzysmc.control.base import finite_inputs, reject
 from fuzzysmc.reference import RefSample
+from fuzzysmc.xp import namespace
 
 FloatArray = NDArray[np.float64]
 
@@ -42,11 +43,14 @@ class PID:
         if not u_limit > 0.0:
             raise ValueError(f"u_limit must be > 0, got {u_limit!r}")
         self.kp, self.ki, self.kd, self.dt, self.u_limit = kp, ki, kd, dt, u_limit
-        self._integral = np.zeros(1)
+        self._integral: FloatArray = np.zeros(1)
 
-    def reset(self, n_runs: int) -> None:
-        """Zero the integrators of ``n_runs`` parallel runs."""
-        self._integral = np.zeros(n_runs)
+    #: ``step`` also takes floats for one run (:mod:`fuzzysmc.control.base`).
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Zero the integrators of ``n_runs`` parallel runs (one run on floats with ``floats``)."""
+        self._integral = 0.0 if floats else np.zeros(n_runs)  # type: ignore[assignment]
 
     def step(
         self, t: float, z: FloatArray, w: FloatArray, ref: RefSample
@@ -58,13 +62,14 @@ class PID:
         "Non-finite values"): ``u = 0``, signals NaN, ``nonfinite = 1``, the integrator kept.
         """
         z, w, ref, bad = finite_inputs(t, z, w, ref)
+        xp = namespace(z)  # arrays, or floats for one run (fuzzysmc.xp)
         e = ref.z_d - z
         e_dot = ref.zd_dot - w
         u_raw = self.kp * e + self.ki * self._integral + self.kd * e_dot
-        rejected = bad | ~np.isfinite(u_raw)
+        rejected = bad | xp.not_(xp.isfinite(u_raw))
         saturated_up = (u_raw > self.u_limit) & (e > 0.0)
         saturated_dn = (u_raw < -self.u_limit) & (e < 0.0)
-        integrate = ~(saturated_up | saturated_dn | rejected)
-        self._integral = np.where(integrate, self._integral + e * self.dt, self._integral)
-        u = np.clip(u_raw, -self.u_limit, self.u_limit)
-        return reject(u, {"integral": self._integral.copy()}, rejected, zero=())
+        integrate = xp.not_(saturated_up | saturated_dn | rejected)
+        self._integral = xp.where(integrate, self._integral + e * self.dt, self._integral)
+        u = xp.clip(u_raw, -self.u_limit, self.u_limit)
+        return reject(u, {"integral": xp.copy(self._integral)}, rejected, zero=())

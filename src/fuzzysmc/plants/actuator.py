@@ -113,10 +113,11 @@ def rate_limit_saturate(
 
 def apply_deadband(u: FloatArray, deadband: FloatArray) -> FloatArray:
     """``sign(u) max(|u| - δ, 0)`` (N), elementwise; ``u`` unchanged where ``δ == 0``."""
+    xp = namespace(u)  # arrays, or floats for one run (fuzzysmc.xp)
     has = deadband > 0.0
-    if not has.any():
+    if not xp.any(has):
         return u
-    out: FloatArray = np.where(has, np.sign(u) * np.maximum(np.abs(u) - deadband, 0.0), u)
+    out: FloatArray = xp.where(has, xp.sign(u) * xp.maximum(abs(u) - deadband, 0.0), u)
     return out
 
 
@@ -126,7 +127,7 @@ def apply_thrust_map(u: FloatArray, table: tuple[tuple[float, float], ...]) -> F
     For ``u_i <= u < u_{i+1}``: ``T = s_i (u - u_i) + T_i`` with ``s_i = (T_{i+1} - T_i)/(u_{i+1} - u_i)``
     (``T_i`` exactly at ``u = u_i``); ``T_1`` below ``u_1`` and ``T_n`` at and above ``u_n``.
     """
-    xp = np.array([p[0] for p in table], dtype=np.float64)
+    xs = np.array([p[0] for p in table], dtype=np.float64)
     fp = np.array([p[1] for p in table], dtype=np.float64)
-    out: FloatArray = np.interp(u, xp, fp)
+    out: FloatArray = namespace(u).as_float(np.interp(u, xs, fp))  # a float for a float
     return out

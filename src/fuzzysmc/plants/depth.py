@@ -224,6 +224,8 @@ class HeaveBatch:
         self.net_weight: FloatArray | None = n_w if bool(np.any(n_w != 0.0)) else None
         self.surface = np.array([p.surface for p in plants], dtype=bool)
         self.any_surface = bool(self.surface.any())
+        if scalar:
+            self.surface = bool(self.surface[0])  # type: ignore[assignment]
         self.vary_m = bool(np.any(self.am != 0.0))
         self.vary_c = bool(np.any(self.ac != 0.0))
         self.any_sine = bool(np.any(self.d_amp != 0.0))
@@ -287,10 +289,11 @@ class HeaveBatch:
         run of the batch has a surface)."""
         if not self.any_surface:
             return z, w, None
+        xp = self.xp
         hit = self.surface & (z < 0.0)
-        if hit.any():
-            z = np.where(hit, 0.0, z)
-            w = np.where(hit & (w < 0.0), 0.0, w)
+        if xp.any(hit):
+            z = xp.where(hit, 0.0, z)
+            w = xp.where(hit & (w < 0.0), 0.0, w)
         return z, w, hit
 
     def _compiled(self, current: bool, repeat: bool) -> Any:

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.plants.checks import finite, require
+from fuzzysmc.xp import namespace
 
 FloatArray = NDArray[np.float64]
 
@@ -120,9 +121,10 @@ def decimation(rate: float, dt: float) -> int:
 
 def quantise(x: FloatArray, q: FloatArray) -> FloatArray:
     """``q floor(x/q + 1/2)`` where ``q > 0``, ``x`` unchanged where ``q == 0`` (m)."""
+    xp = namespace(x)  # arrays, or floats for one run (fuzzysmc.xp)
     has_q = q > 0.0
-    if not has_q.any():
+    if not xp.any(has_q):
         return x
-    qq = np.where(has_q, q, 1.0)
-    out: FloatArray = np.where(has_q, qq * np.floor(x / qq + 0.5), x)
+    qq = xp.where(has_q, q, 1.0)
+    out: FloatArray = xp.where(has_q, qq * xp.floor(x / qq + 0.5), x)
     return out
