@@ -80,10 +80,6 @@ class _Noise:
         self.hold = int(self.holds[0]) if bool(np.all(self.holds == self.holds[0])) else 0
         self.floats: list[float] = self.matrix[0].tolist() if len(runs) == 1 else []
 
-    def same(self, j: int, n: int) -> bool:
-        """Whether sub-steps ``j .. j + n - 1`` of every run hold the same sample."""
-        return bool(self.hold) and (j + n - 1) // self.hold == j // self.hold
-
     def sample(self, j: int) -> FloatArray:
         if self.floats:  # one run, on floats
             return self.floats[j // self.hold]  # type: ignore[return-value]
@@ -130,23 +126,21 @@ class _Log:
         self.signals: dict[str, FloatArray] = {}
         self.rows: list[tuple[Any, ...]] = []
         self.signal_rows: list[dict[str, Any]] = []
+        #: ``put((k, *values))``: the traces of :data:`TRACE_NAMES` at step ``k``, in that order
+        #: (one run on floats: a row appended).
+        self.put = self.rows.append if scalar else self._put
 
     def trace(self, name: str, k: int, value: FloatArray) -> None:
-        """Trace ``name`` at step ``k`` (the traces beyond :data:`TRACE_NAMES`; arrays only)."""
+        """Trace ``name`` at step ``k`` (the traces beyond :data:`TRACE_NAMES`)."""
         self.traces[name][:, k] = value
 
-    def sample(self, k: int, values: tuple[Any, ...]) -> None:
-        """The traces of :data:`TRACE_NAMES` at step ``k``, in that order."""
-        if self.scalar:
-            self.rows.append(values)
-            return
-        for name, value in zip(TRACE_NAMES, values, strict=True):
+    def _put(self, row: tuple[Any, ...]) -> None:
+        k = row[0]
+        for name, value in zip(TRACE_NAMES, row[1:], strict=True):
             self.traces[name][:, k] = value
 
     def signal(self, k: int, values: dict[str, FloatArray]) -> None:
-        if self.scalar:
-            self.signal_rows.append(dict(values))  # a controller may reuse its dict
-            return
+        """The signals of step ``k`` (arrays; one run on floats appends to ``signal_rows``)."""
         for name, val in values.items():
             if name not in self.signals:
                 self.signals[name] = np.full((self.n_runs, self.n_steps), np.nan)
@@ -157,7 +151,7 @@ class _Log:
         if self.scalar and self.rows:
             table = np.array(self.rows, dtype=np.float64)
             for i, name in enumerate(TRACE_NAMES):
-                self.traces[name][0, : len(self.rows)] = table[:, i]
+                self.traces[name][0, : len(self.rows)] = table[:, 1 + i]
         names = dict.fromkeys(name for row in self.signal_rows for name in row)
         nan, pad = math.nan, [math.nan] * (self.n_steps - len(self.signal_rows))
         for name in names:  # in order of first appearance, NaN where a step did not log it
@@ -241,6 +235,8 @@ def simulate_runs(
     limit = col([r.plant.depth_limit for r in runs])
     u_max = col([r.actuator.thrust_max for r in runs])
     du_max = col([r.actuator.rate_max for r in runs]) * dt  # N per control period
+    # no rate limit and no saturation: the finite command passes min/max unchanged (same bits)
+    limited = not (xp.all(du_max == math.inf) and xp.all(u_max == math.inf))
 
     t_grid = np.arange(n_steps, dtype=np.float64) * dt
     ref_z, ref_v, ref_a = (np.empty((n_runs, n_steps)) for _ in range(3))
@@ -283,10 +279,14 @@ def simulate_runs(
     surfaced = col([0.0] * n_runs) if plant.any_surface else None
 
     sample, ext_held, rk4, plant_parts = held_noise.sample, ext.held, plant.rk4, ext.any_plant
-    advance = plant.advance
+    advance, put, thrust = plant.advance, log.put, ext.thrust if ext.any_thruster else None
+    hold, sub_last, diverged = held_noise.hold, sub - 1, xp.diverged
+    last_noise: Any = None
+    sine, lag, signal_rows = plant.any_sine, plant.any_lag, log.signal_rows
     with np.errstate(over="ignore", invalid="ignore"):
+        make_ref = tuple.__new__  # RefSample(z_d, zd_dot, zd_ddot) without its Python __new__
         for k, t in enumerate(t_grid.tolist()):
-            ref = RefSample(ref_zk[k], ref_vk[k], ref_ak[k])
+            ref = make_ref(RefSample, (ref_zk[k], ref_vk[k], ref_ak[k]))
             if (
                 estimator is not None
             ):  # 2. sensor, 3. estimator, then the controller on (z_hat, w_hat)
@@ -301,38 +301,47 @@ def simulate_runs(
                 sig.update(ctrl_sig)
             else:
                 u_c, sig = ctrl.step(t, z, w, ref)
-            u_c = xp.as_float(u_c)
+            if type(u_c) is not float:
+                u_c = xp.as_float(u_c)
             u_in = u_c  # a non-finite command (user controllers only) reaches the actuator as 0
-            if not xp.all(xp.isfinite(u_c)):
+            if not xp.all_finite(u_c):
                 u_in = xp.where(xp.isfinite(u_c), u_c, 0.0)
-            u_s = rate_limit_saturate(u_in, u_prev, du_max, u_max)
+            u_s = rate_limit_saturate(u_in, u_prev, du_max, u_max) if limited else u_in
             u_prev = u_s
-            u_t = ext.thrust(u_s)  # produced thrust (dead-band, map); u_s itself when neither
+            u_t = thrust(u_s) if thrust else u_s  # produced thrust (dead-band, map)
             j0 = k * sub
             noise0 = sample(j0)
-            held0 = ext_held(j0, t, z, noise0)
-            log.sample(  # 5. the sample of t_k, in the order of TRACE_NAMES
-                k,
+            if plant_parts or noise0 is not last_noise:  # else the last period's held parts
+                held0, last_noise = ext_held(j0, t, z, noise0), noise0
+                d_t = None if sine else plant.force(t, held0.d)
+            if sine:
+                d_t = plant.force(t, held0.d)
+            put(  # 5. the sample of t_k, in the order of TRACE_NAMES
                 (
+                    k,
                     z,
                     w,
                     ref.z_d,
                     ref.zd_dot,
                     u_c,
                     u_s,
-                    plant.thrust(ua, u_t),
-                    plant.force(t, held0.d),
+                    plant.thrust(ua, u_t) if lag else u_t,
+                    d_t,
                 ),
             )
             if held0.v_c is not None:
                 log.trace("current", k, held0.v_c)
             if surfaced is not None:  # 1 when the surface clamped z during period k - 1
                 log.trace("surfaced", k, surfaced)
-            log.signal(k, sig)
+            if scalar:
+                signal_rows.append(dict(sig))  # a controller may reuse its dict
+            else:
+                log.signal(k, sig)
             held, noise_j, sub_loop = held0, noise0, sub
             if surfaced is not None:
                 surfaced = col([0.0] * n_runs)
-            elif not plant_parts and held_noise.same(j0, sub):  # 4. the same held parts
+            elif not plant_parts and hold and (j0 + sub_last) // hold == j0 // hold:
+                # 4. the held parts stay over the period
                 z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
                 sub_loop = 0
             for i in range(sub_loop):  # 4. RK4 sub-steps, the command held
@@ -346,7 +355,7 @@ def simulate_runs(
                     z, w, hit = plant.clamp_surface(z, w)
                     if hit is not None:
                         surfaced = xp.where(hit, 1.0, surfaced)
-            bad = active & xp.not_(xp.isfinite(z) & xp.isfinite(w) & (abs(z) <= limit))
+            bad = diverged(z, w, limit, active)
             if xp.any(bad):  # 6. divergence: the run stops, its later samples stay NaN
                 n_valid = xp.where(bad, k + 1, n_valid)
                 active = active & xp.not_(bad)

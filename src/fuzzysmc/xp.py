@@ -54,6 +54,24 @@ class Arrays:
         return x[:, None]
 
     @staticmethod
+    def all_finite(x: Any) -> bool:
+        """Whether every element is finite."""
+        return bool(np.isfinite(x).all())
+
+    @staticmethod
+    def nonfinite(*xs: Any) -> Any:
+        """Elementwise: some of ``xs`` is NaN or infinite."""
+        ok = np.isfinite(xs[0])
+        for x in xs[1:]:
+            ok = ok & np.isfinite(x)
+        return ~ok
+
+    @staticmethod
+    def diverged(z: Any, w: Any, limit: Any, active: Any) -> Any:
+        """``active & ~(isfinite(z) & isfinite(w) & (|z| <= limit))``: the runs that diverge now."""
+        return active & ~(np.isfinite(z) & np.isfinite(w) & (abs(z) <= limit))
+
+    @staticmethod
     def clip(x: Any, lo: float, hi: float) -> Any:
         """``min(max(x, lo), hi)`` elementwise."""
         return np.clip(x, lo, hi)
@@ -131,6 +149,18 @@ class Floats:
     def column(x: float) -> float:
         """``x``: one run broadcasts as it is."""
         return x
+
+    all_finite = staticmethod(math.isfinite)
+
+    @staticmethod
+    def nonfinite(*xs: float) -> bool:
+        """Some of ``xs`` is NaN or infinite."""
+        return not all(map(math.isfinite, xs))
+
+    @staticmethod
+    def diverged(z: float, w: float, limit: float, active: bool) -> bool:
+        """``active and not (isfinite(z) and isfinite(w) and |z| <= limit)``."""
+        return active and not (math.isfinite(z) and math.isfinite(w) and abs(z) <= limit)
 
     @staticmethod
     def sign(x: float) -> float:

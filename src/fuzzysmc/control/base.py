@@ -67,8 +67,7 @@ def finite_inputs(
     The finite runs' values are returned unchanged (bit for bit).
     """
     xp = namespace(z)
-    fin = xp.isfinite
-    bad = xp.not_(fin(z) & fin(w) & fin(ref.z_d) & fin(ref.zd_dot) & fin(ref.zd_ddot))
+    bad = xp.nonfinite(z, w, ref.z_d, ref.zd_dot, ref.zd_ddot)
     if not math.isfinite(t):
         bad = True if xp.scalar else np.ones(bad.shape, dtype=bool)
     if xp.any(bad):

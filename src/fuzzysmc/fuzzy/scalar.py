@@ -14,8 +14,10 @@ round-trips a float), infinities are bound by name.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
+from types import CodeType
 
 from fuzzysmc.fuzzy.kernels import Canonical
 
@@ -43,6 +45,12 @@ class _Consts:
         name = f"c{len(self.values)}"
         self.values[name] = value
         return name
+
+
+@functools.lru_cache(maxsize=256)
+def _code(source: str) -> CodeType:
+    """The compiled generated source (the same system is compiled once per process)."""
+    return compile(source, "<fuzzysmc.fuzzy.scalar>", "exec")
 
 
 def _mu_expr(x: str, mf: Canonical, k: _Consts) -> str:
@@ -144,5 +152,5 @@ def compile_scalar(
     lines.append("        return None")
     lines.append(f"    return f({', '.join(xs)})")
     namespace: dict[str, object] = dict(k.values)
-    exec(compile("\n".join(lines), "<fuzzysmc.fuzzy.scalar>", "exec"), namespace)  # noqa: S102
+    exec(_code("\n".join(lines)), namespace)  # noqa: S102  # our own generated source
     return namespace["f"], namespace["g"]  # type: ignore[return-value]

@@ -239,6 +239,7 @@ class HeaveBatch:
         self._held: Held | None = None  # the held parts of the last rk4 call and their stage values
         self._stage: tuple[FloatArray, FloatArray, FloatArray] = (self.m0, self.m0, self.m0)
         self._fns: dict[tuple[bool, bool], Any] = {}
+        self._loop: Any = None  # the compiled loop without a current (advance)
 
     def mass(self, t: float) -> FloatArray:
         """``m(t) = m0 (1 + a_m sin(2π t/T_m))`` (kg)."""
@@ -347,6 +348,8 @@ class HeaveBatch:
             "where": self.xp.where,
         }
         fn = self._fns[key] = compile_function(lines, "step", env)
+        if key == (False, True):
+            self._loop = fn
         return fn
 
     def _stages(
@@ -404,8 +407,10 @@ class HeaveBatch:
             for i in range(n):
                 z, w, u_a = self.rk4(t + i * h, h, z, w, u_a, u, held)
             return z, w, u_a
-        d1, m1, c1 = self._stages(t, h, held)[0]
-        out: tuple[FloatArray, FloatArray, FloatArray] = self._compiled(held.v_c is not None, True)(
-            n, h, z, w, u_a, u, d1, m1, c1, held.v_c
-        )
+        if held is not self._held:
+            self._held, self._stage = held, self.stage(t, held)
+        d1, m1, c1 = self._stage
+        v_c = held.v_c
+        step = self._loop if v_c is None and self._loop else self._compiled(v_c is not None, True)
+        out: tuple[FloatArray, FloatArray, FloatArray] = step(n, h, z, w, u_a, u, d1, m1, c1, v_c)
         return out

@@ -36,8 +36,10 @@ unless ``d`` is a callable of time, which is then evaluated at the stage times.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
+from types import CodeType
 from typing import Any, NamedTuple, TypeAlias
 
 import numpy as np
@@ -89,9 +91,14 @@ def acceleration_source(
 def compile_function(lines: list[str], name: str, env: dict[str, Any] | None = None) -> Any:
     """The function ``name`` defined by the generated source ``lines`` (globals: ``env``)."""
     namespace: dict[str, Any] = dict(env or {})
-    code = compile("\n".join(lines), f"<fuzzysmc.plants.heave.{name}>", "exec")
-    exec(code, namespace)  # noqa: S102  # our own generated source
+    exec(_code("\n".join(lines), name), namespace)  # noqa: S102  # our own generated source
     return namespace[name]
+
+
+@functools.lru_cache(maxsize=256)
+def _code(source: str, name: str) -> CodeType:
+    """The compiled generated source (each source is compiled once per process)."""
+    return compile(source, f"<fuzzysmc.plants.heave.{name}>", "exec")
 
 
 def _accel_function(has_dl: bool, has_nw: bool) -> Any:
