@@ -148,3 +148,15 @@ def optional_import(name: str) -> object | None:
         return importlib.import_module(name)
     except Exception:  # a broken optional install must not stop the benchmark
         return None
+
+
+def best_times(cases: dict[str, Callable[[], object]], *, rounds: int = 5) -> dict[str, float]:
+    """Best wall time (s) of each case over ``rounds`` rounds that call every case once in turn:
+    interleaved, so that the cases compared see the same machine load."""
+    best = dict.fromkeys(cases, math.inf)
+    for _ in range(max(1, rounds)):
+        for name, fn in cases.items():
+            t0 = time.perf_counter()
+            fn()
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return best

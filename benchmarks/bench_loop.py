@@ -30,11 +30,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from _common import C_DIR, Table, best_time, compile_c, optional_import
+from _common import C_DIR, Table, best_time, best_times, compile_c, optional_import
 
 import fuzzysmc
 from fuzzysmc.build import build_controller, build_fis
 from fuzzysmc.plan import run_spec
+from fuzzysmc.plants.depth import HeaveBatch, Held
 from fuzzysmc.reference import RefSample
 from fuzzysmc.simulate import hold_steps, noise_length, simulate_runs
 
@@ -128,11 +129,12 @@ def _python_control(sc: fuzzysmc.Scenario, n_steps: int) -> Any:
     return lambda: ct.input_output_response(sys, t, 0.0, [0.0, 0.0])
 
 
-def _plain_float(sc: fuzzysmc.Scenario) -> Any:
+def _plain_float(sc: fuzzysmc.Scenario, law: bool = True) -> Any:
     """The limit: the scenario's law, noise and RK4 sub-steps in one plain-float function.
 
     The same floating-point operations as the python backend (Eq. 12 with ``σ = +1``, saturation,
     an ideal thruster, Eq. 11 with a held noise force), so the final depth is the same bits.
+    ``law=False``: the bare loop, ``u = 0`` (what a null controller leaves of a run).
     """
     c, p, timing = sc.controller, sc.plant, sc.simulation.timing
     n, sub, h = timing.n_steps, timing.substeps, timing.h
@@ -152,6 +154,21 @@ def _plain_float(sc: fuzzysmc.Scenario) -> Any:
         zs, ws, us = [0.0] * n, [0.0] * n, [0.0] * n
         h2, h6 = 0.5 * h, h / 6.0
         for k in range(n):
+            if not law:
+                zs[k], ws[k], us[k] = z, w, 0.0
+                u = 0.0
+                for i in range(sub):
+                    d = bias + noise[(k * sub + i) // hs]
+                    k1 = (u - cd * w * abs(w) - d) / m
+                    w2 = w + h2 * k1
+                    k2 = (u - cd * w2 * abs(w2) - d) / m
+                    w3 = w + h2 * k2
+                    k3 = (u - cd * w3 * abs(w3) - d) / m
+                    w4 = w + h * k3
+                    k4 = (u - cd * w4 * abs(w4) - d) / m
+                    z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
+                    w = w + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+                continue
             e = 1.0 * (z - rz[k])
             e_dot = 1.0 * (w - rv[k])
             lam = fs(e, e_dot) if fs else lam0
@@ -178,17 +195,27 @@ def _plain_float(sc: fuzzysmc.Scenario) -> Any:
     return run
 
 
-class _PD:
-    """``u = kp (z_d - z) + kd (zd_dot - w)`` (N): the ``examples/custom_controller.py`` shape."""
-
-    def __init__(self, kp: float = 80.0, kd: float = 150.0) -> None:
-        self.kp, self.kd = kp, kd
+class _Null:
+    """A null controller of the ``examples/custom_controller.py`` shape: arrays of one run in, no
+    float flag; its own code is one NumPy product."""
 
     def reset(self, n_runs: int) -> None:
         """Stateless."""
 
     def step(self, t: float, z: Any, w: Any, ref: RefSample) -> tuple[Any, dict[str, Any]]:
-        return self.kp * (ref.z_d - z) + self.kd * (ref.zd_dot - w), {}
+        return 0.0 * z, {}
+
+
+class _NullFloats:
+    """The same null law, declared to take floats (the built-in controllers' path)."""
+
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        """Stateless."""
+
+    def step(self, t: float, z: Any, w: Any, ref: RefSample) -> tuple[Any, dict[str, Any]]:
+        return 0.0 * z, {}
 
 
 def _own_step_time(ctrl: Any, n: int, floats: bool) -> float:
@@ -208,43 +235,78 @@ def _own_step_time(ctrl: Any, n: int, floats: bool) -> float:
     return best_time(loop, repeat=3)
 
 
-class _PDFloats(_PD):
-    """The same PD law, declared to take floats: the built-in controllers' path."""
-
-    accepts_floats = True
-
-    def reset(self, n_runs: int, *, floats: bool = False) -> None:
-        """Stateless."""
-
-
-def _user_controller(table: Table, n_py: int) -> None:
-    """The simulator's cost per step beyond the controller's own step, for a user controller on
-    arrays of one run (no float flag) and for the same law declared to take floats."""
+def _user_controller(table: Table, n_py: int, rounds: int) -> None:
+    """A null controller in ``fuzzysmc.simulate`` against the bare loop (the same plant, noise and
+    RK4 sub-steps with ``u = 0`` in one plain-float function): what the simulator costs per
+    control step beyond the controller's own code."""
     sc = _scenario("smc", n_py)
-    per = 1e6 / n_py
-    cost = {}
-    cases = (("arrays", _PD(), False), ("floats", _PDFloats(), True))
-    t_sim = {name: math.inf for name, _, _ in cases}
-    for _ in range(7):  # interleaved, the best of each: the two see the same machine load
-        for name, ctrl, _ in cases:
-            t_sim[name] = min(
-                t_sim[name], best_time(lambda c=ctrl: fuzzysmc.simulate(sc, controller=c), repeat=1)
-            )
-    for name, ctrl, floats in cases:
-        own = _own_step_time(ctrl, n_py, floats=floats)
-        cost[name] = (t_sim[name] - own) * per
-        table.add(
-            f"simulator per step, user PD on {name} (beyond its step)",
-            cost[name] * 1e-6,
-            "s",
-            f"PD's own step {own * per:.2f} µs on {name}; timed on {n_py:,} steps",
-        )
-    extra = cost["arrays"] - cost["floats"]
-    table.notes.append(
-        f"A user controller on arrays (the examples/custom_controller.py shape) pays {extra:.2f} µs "
-        "per control step for the arrays of one run it is handed and its outputs read back; the "
-        f"rest of the {cost['arrays']:.1f} µs is the loop and the 10 RK4 sub-steps every run pays."
+    per = N_STEPS / n_py
+    cases = {"arrays": _Null(), "floats": _NullFloats()}
+    timed: dict[str, Any] = {
+        name: (lambda c=ctrl: fuzzysmc.simulate(sc, controller=c)) for name, ctrl in cases.items()
+    }
+    timed["bare"] = _plain_float(sc, law=False)
+    t = best_times(timed, rounds=rounds)
+    table.add(
+        "bare loop (u = 0), plain floats",
+        t["bare"] * per,
+        "s",
+        f"{t['bare'] / n_py * 1e6:.2f} µs per step: 10 RK4 sub-steps and 3 logged values",
     )
+    for name, ctrl in cases.items():
+        own = _own_step_time(ctrl, n_py, floats=name == "floats")
+        extra = (t[name] - own - t["bare"]) / n_py
+        table.add(
+            f"null controller on {name} in simulate",
+            t[name] * per,
+            "s",
+            f"its own step {own / n_py * 1e6:.2f} µs; simulator overhead beyond it and the bare "
+            f"loop {extra * 1e6:.2f} µs per step",
+        )
+        table.add(f"simulator overhead per step, user controller on {name}", extra, "s", "")
+    table.notes.append(
+        "User controllers: a null controller of the examples/custom_controller.py shape (arrays of "
+        "one run, no float flag) pays "
+        f"{table.value('simulator overhead per step, user controller on arrays') * 1e6:.2f} µs "
+        "per control step beyond its own code and the bare loop (the plant's 10 RK4 sub-steps in "
+        "plain floats); declared to take floats, "
+        f"{table.value('simulator overhead per step, user controller on floats') * 1e6:.2f} µs."
+    )
+
+
+def _replays(sc: fuzzysmc.Scenario, res: Any) -> tuple[Any, Any]:
+    """The run's controller steps alone (on the run's own states) and its plant alone (the run's
+    applied thrust and noise through ``HeaveBatch.advance``)."""
+    timing = sc.simulation.timing
+    ts, zs, ws = res.time.tolist(), res.z.tolist(), res.w.tolist()
+    smp = sc.reference.sample(res.time)
+    refs = [
+        RefSample(a, b, c)
+        for a, b, c in zip(smp.z_d.tolist(), smp.zd_dot.tolist(), smp.zd_ddot.tolist(), strict=True)
+    ]
+    ctrl = build_controller(sc.controller, timing.dt)
+
+    def controller() -> None:
+        ctrl.reset(1, floats=True)  # type: ignore[call-arg]
+        step = ctrl.step
+        for t, z, w, ref in zip(ts, zs, ws, refs, strict=True):
+            step(t, z, w, ref)  # type: ignore[arg-type]
+
+    hs = hold_steps(sc.disturbance, timing)
+    helds = [Held(x) for x in sc.disturbance.draw_noise(sc.seed, noise_length(hs, timing)).tolist()]
+    us = res.traces["u_applied"].tolist()
+    sub, h = timing.substeps, timing.h
+    tau = np.array([sc.actuator.tau])
+
+    def plant() -> float:
+        hb = HeaveBatch([sc.plant], [sc.disturbance], tau, scalar=True)
+        advance = hb.advance
+        z, w, ua = sc.plant.z0, sc.plant.w0, 0.0
+        for k, (t, u) in enumerate(zip(ts, us, strict=True)):
+            z, w, ua = advance(t, h, sub, z, w, ua, u, helds[k * sub // hs])
+        return z
+
+    return controller, plant
 
 
 def _handwritten(tmp: Path, kind: str, sc: fuzzysmc.Scenario) -> tuple[float, float]:
@@ -263,8 +325,80 @@ def _handwritten(tmp: Path, kind: str, sc: fuzzysmc.Scenario) -> tuple[float, fl
     return float(out[0]), float(out[1])
 
 
+def _python_rows(table: Table, kind: str, label: str, n_py: int, rounds: int) -> None:
+    """fuzzysmc python beside the plain-float limit, opensmc and python-control, timed interleaved
+    on the same run, and the python run's time by part."""
+    per = N_STEPS / n_py
+    sc_py = _scenario(kind, n_py)
+    res = fuzzysmc.simulate(sc_py, backend="python")
+    limit = _plain_float(sc_py)
+    same = "bit-identical final z" if limit() == float(res.z[-1]) else "final z DIFFERS"
+    ctrl_part, plant_part = _replays(sc_py, res)
+    tiny = _scenario(kind, 10)
+    cases: dict[str, Any] = {
+        "python": lambda: fuzzysmc.simulate(sc_py, backend="python"),
+        "limit": limit,
+        "controller": ctrl_part,
+        "plant": plant_part,
+        "fixed": lambda: fuzzysmc.simulate(tiny, backend="python"),
+    }
+    peers = {}
+    for name, factory in (("opensmc", _opensmc), ("python-control", _python_control)):
+        fn = factory(sc_py, n_py)
+        if fn is None:
+            if kind == "fsmc":
+                table.notes.append(f"{name}: not installed (pip install '.[bench]').")
+            continue
+        try:
+            fn()
+        except Exception as exc:  # optional library API drift
+            table.notes.append(f"{name}: failed ({type(exc).__name__}: {exc}).")
+            continue
+        cases[name] = peers[name] = fn
+    t = best_times(cases, rounds=rounds)
+    table.add(
+        f"fuzzysmc python, {label}",
+        t["python"] * per,
+        "s",
+        f"timed on {n_py:,} steps, best of {rounds} interleaved rounds; one run on floats",
+    )
+    table.add(f"plain-float limit, {label}", t["limit"] * per, "s", f"same rounds; {same}")
+    for name in peers:
+        note = "1 RK4 step per period" if name == "opensmc" else "10 RK4 sub-steps per period"
+        table.add(f"{name}, {label}", t[name] * per, "s", f"same rounds; {note}")
+    fixed = t["fixed"]  # setup and result of a 10-step run: paid once per run
+    loop = t["python"] - t["controller"] - t["plant"] - fixed
+    parts = (
+        ("controller step (its own code)", t["controller"]),
+        ("plant, 10 RK4 sub-steps (HeaveBatch.advance)", t["plant"]),
+        ("simulator loop and log", loop),
+        ("fixed cost per run (setup, result)", fixed),
+    )
+    for name, v in parts:
+        table.add(
+            f"  part of fuzzysmc python, {label}: {name}",
+            v * per,
+            "s",
+            f"{v / n_py * 1e6:.2f} µs per step ({v / t['python']:.0%})",
+        )
+    ctrl = build_controller(sc_py.controller, sc_py.simulation.dt)
+    spec, timing = run_spec(sc_py), sc_py.simulation.timing
+    n_arr = min(n_py, 2_000)
+    spec_arr = run_spec(_scenario(kind, n_arr))
+    timing = _scenario(kind, n_arr).simulation.timing
+    t_arr = best_time(lambda: simulate_runs(ctrl, [spec_arr], timing, floats=False), repeat=1)
+    table.add(
+        f"fuzzysmc python, arrays of one run, {label}",
+        t_arr * N_STEPS / n_arr,
+        "s",
+        f"timed once on {n_arr:,} steps; the batch path",
+    )
+    del spec
+
+
 def run(quick: bool) -> Table:
-    n_py = 2_000 if quick else 10_000
+    n_py = 10_000 if quick else N_STEPS
+    rounds = 5 if quick else 3
     n_c = 20_000 if quick else N_STEPS
     table = Table(
         f"(b) One closed-loop run, time per {N_STEPS:,} control steps (case 1, RK4 x 10 sub-steps)",
@@ -286,63 +420,17 @@ def run(quick: bool) -> Table:
             t_c = best_time(lambda sc=sc: fuzzysmc.simulate(sc, backend="c"), repeat=5)
             table.add(f"hand-written C, {label}", secs * scale, "s", f"{n_c:,} steps, {same}")
             table.add(f"fuzzysmc c (Python API), {label}", t_c * scale, "s", f"{n_c:,} steps")
-            sc_py = _scenario(kind, n_py)
-            t_py = best_time(
-                lambda sc_py=sc_py: fuzzysmc.simulate(sc_py, backend="python"), repeat=3
-            )
-            z_py = float(fuzzysmc.simulate(sc_py, backend="python").z[-1])
-            table.add(
-                f"fuzzysmc python, {label}",
-                t_py * N_STEPS / n_py,
-                "s",
-                f"timed on {n_py:,} steps; one run on floats",
-            )
-            ctrl = build_controller(sc_py.controller, sc_py.simulation.dt)
-            spec, timing = run_spec(sc_py), sc_py.simulation.timing
-            t_arr = best_time(
-                lambda c=ctrl, r=spec, tg=timing: simulate_runs(c, [r], tg, floats=False), repeat=1
-            )
-            table.add(
-                f"fuzzysmc python, arrays of one run, {label}",
-                t_arr * N_STEPS / n_py,
-                "s",
-                f"timed on {n_py:,} steps; the batch path",
-            )
-            limit = _plain_float(sc_py)
-            t_lim = best_time(limit, repeat=3)
-            same = "bit-identical final z" if limit() == z_py else "final z DIFFERS"
-            table.add(
-                f"plain-float limit, {label}",
-                t_lim * N_STEPS / n_py,
-                "s",
-                f"timed on {n_py:,} steps; {same}",
-            )
-            for name, factory in (("opensmc", _opensmc), ("python-control", _python_control)):
-                fn = factory(sc_py, n_py)
-                if fn is None:
-                    if kind == "fsmc":
-                        table.notes.append(f"{name}: not installed (pip install '.[bench]').")
-                    continue
-                try:
-                    t_o = best_time(fn, repeat=3)  # as the fuzzysmc python rows
-                except Exception as exc:  # optional library API drift
-                    table.notes.append(f"{name}: failed ({type(exc).__name__}: {exc}).")
-                    continue
-                note = (
-                    "1 RK4 step per period" if name == "opensmc" else "10 RK4 sub-steps per period"
-                )
-                table.add(
-                    f"{name}, {label}",
-                    t_o * N_STEPS / n_py,
-                    "s",
-                    f"timed on {n_py:,} steps; {note}",
-                )
-    _user_controller(table, n_py)
+            _python_rows(table, kind, label, n_py, rounds)
+    _user_controller(table, n_py, rounds)
     py = table.value("fuzzysmc python, FSMC")
     for peer in ("python-control", "opensmc", "plain-float limit"):
         r = py / table.value(f"{peer}, FSMC")
         if math.isfinite(r):
-            table.notes.append(f"fuzzysmc python / {peer} (FSMC, same run): {r:.2f}x.")
+            table.notes.append(f"fuzzysmc python / {peer} (FSMC, same rounds): {r:.2f}x.")
+    table.notes.append(
+        "Targets (issue 16): one FSMC run <= 2 s per 1e5 steps, at least as fast as python-control "
+        "and opensmc in the same rounds; the parts show where the rest of the time goes."
+    )
     ratio = table.value("fuzzysmc c (Python API), FSMC") / table.value("hand-written C, FSMC")
     table.notes.append(
         f"Target: a single run within 1.5x of the hand-written C loop: {ratio:.2f}x (FSMC)."

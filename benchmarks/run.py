@@ -109,10 +109,18 @@ def _targets(tables: dict[str, Table], repro: tuple[float, str]) -> Table:
             r = v / b.value(f"{peer}, FSMC")
             ok = r <= 1.0 if math.isfinite(r) else None
             rows.append((f"python backend / {peer} (FSMC) <= 1", r, "x", ok))
-        user = b.value("simulator per step, user PD on arrays (beyond its step)")
-        extra = user - b.value("simulator per step, user PD on floats (beyond its step)")
+        lim = b.value("plain-float limit, FSMC")
         rows.append(
-            ("user controller: extra simulator cost per step <= 5 µs", extra, "s", extra <= 5e-6)
+            ("python backend / plain-float limit (FSMC), for reference", v / lim, "x", None)
+        )
+        extra = b.value("simulator overhead per step, user controller on arrays")
+        rows.append(
+            (
+                "user controller (custom_controller shape): simulator overhead per step <= 5 µs",
+                extra,
+                "s",
+                extra <= 5e-6 if math.isfinite(extra) else None,
+            )
         )
     if "a" in tables:
         a = tables["a"]
@@ -155,7 +163,8 @@ def _targets(tables: dict[str, Table], repro: tuple[float, str]) -> Table:
         )
     )
     for name, value, unit, ok in rows:
-        verdict = "not measured" if ok is None else ("met" if ok else "not met")
+        verdict = ("not measured" if not math.isfinite(value) else "–") if ok is None else ""
+        verdict = verdict or ("met" if ok else "not met")
         t.add(name, value, unit, verdict)
     if repro[1]:
         t.notes.append(f"reproduce: {repro[1]}.")

@@ -91,19 +91,17 @@ class _Noise:
 
 
 class _OnArrays:
-    """A controller that takes arrays, stepped on arrays of one run by the float loop."""
+    """A controller that takes arrays, stepped on arrays of one run by the float loop.
+
+    ``refs`` are the run's reference samples as arrays of one run (views into one table, as on the
+    batch path); ``z`` and ``w`` are fresh arrays every step (the controller may keep them).
+    """
 
     def __init__(self, controller: Controller) -> None:
         self.controller = controller
 
     def step(self, t: float, z: float, w: float, ref: RefSample) -> tuple[float, dict[str, float]]:
-        one = np.array  # a fresh array per value: the controller may keep them
-        u, sig = self.controller.step(
-            t,
-            one((z,)),
-            one((w,)),
-            RefSample(one((ref.z_d,)), one((ref.zd_dot,)), one((ref.zd_ddot,))),
-        )
+        u, sig = self.controller.step(t, np.array((z,)), np.array((w,)), ref)
         as_float = FLOATS.as_float
         return as_float(u), {name: as_float(v) for name, v in sig.items()} if sig else {}
 
@@ -259,6 +257,7 @@ def simulate_runs(
     active: Any = True if scalar else np.ones(n_runs, dtype=bool)
     n_valid: Any = n_steps if scalar else np.full(n_runs, n_steps, dtype=np.int64)
     ctrl: Any = controller
+    array_refs: list[RefSample] | None = None  # the references of a controller on arrays
     if not scalar:
         controller.reset(n_runs)
         refs = (list(ref_z.T), list(ref_v.T), list(ref_a.T))
@@ -269,6 +268,8 @@ def simulate_runs(
         else:
             controller.reset(1)
             ctrl = _OnArrays(controller)
+            make = tuple.__new__  # RefSample without its Python __new__
+            array_refs = [make(RefSample, r) for r in zip(ref_z.T, ref_v.T, ref_a.T, strict=True)]
     ref_zk, ref_vk, ref_ak = refs
     if estimator is not None:
         if scalar:
@@ -285,8 +286,9 @@ def simulate_runs(
     sine, lag, signal_rows = plant.any_sine, plant.any_lag, log.signal_rows
     with np.errstate(over="ignore", invalid="ignore"):
         make_ref = tuple.__new__  # RefSample(z_d, zd_dot, zd_ddot) without its Python __new__
-        for k, t in enumerate(t_grid.tolist()):
-            ref = make_ref(RefSample, (ref_zk[k], ref_vk[k], ref_ak[k]))
+        steps = zip(t_grid.tolist(), ref_zk, ref_vk, ref_ak, strict=True)
+        for k, (t, r_z, r_v, r_a) in enumerate(steps):
+            ref = make_ref(RefSample, (r_z, r_v, r_a))
             if (
                 estimator is not None
             ):  # 2. sensor, 3. estimator, then the controller on (z_hat, w_hat)
@@ -297,10 +299,10 @@ def simulate_runs(
                 log.trace("z_hat", k, z_in)
                 log.trace("w_hat", k, w_in)
                 sig = dict(est_sig)
-                u_c, ctrl_sig = ctrl.step(t, z_in, w_in, ref)
+                u_c, ctrl_sig = ctrl.step(t, z_in, w_in, array_refs[k] if array_refs else ref)
                 sig.update(ctrl_sig)
             else:
-                u_c, sig = ctrl.step(t, z, w, ref)
+                u_c, sig = ctrl.step(t, z, w, array_refs[k] if array_refs else ref)
             if type(u_c) is not float:
                 u_c = xp.as_float(u_c)
             u_in = u_c  # a non-finite command (user controllers only) reaches the actuator as 0
@@ -321,8 +323,8 @@ def simulate_runs(
                     k,
                     z,
                     w,
-                    ref.z_d,
-                    ref.zd_dot,
+                    r_z,
+                    r_v,
                     u_c,
                     u_s,
                     plant.thrust(ua, u_t) if lag else u_t,
@@ -337,13 +339,18 @@ def simulate_runs(
                 signal_rows.append(dict(sig))  # a controller may reuse its dict
             else:
                 log.signal(k, sig)
-            held, noise_j, sub_loop = held0, noise0, sub
-            if surfaced is not None:
-                surfaced = col([0.0] * n_runs)
-            elif not plant_parts and hold and (j0 + sub_last) // hold == j0 // hold:
-                # 4. the held parts stay over the period
+            if (
+                surfaced is None
+                and not plant_parts
+                and hold
+                and (j0 + sub_last) // hold == j0 // hold
+            ):  # 4. the held parts stay over the period: its RK4 sub-steps in one call
                 z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
                 sub_loop = 0
+            else:
+                held, noise_j, sub_loop = held0, noise0, sub
+                if surfaced is not None:
+                    surfaced = col([0.0] * n_runs)
             for i in range(sub_loop):  # 4. RK4 sub-steps, the command held
                 ts = t + i * h
                 if i:
@@ -355,8 +362,8 @@ def simulate_runs(
                     z, w, hit = plant.clamp_surface(z, w)
                     if hit is not None:
                         surfaced = xp.where(hit, 1.0, surfaced)
-            bad = diverged(z, w, limit, active)
-            if xp.any(bad):  # 6. divergence: the run stops, its later samples stay NaN
+            bad = diverged(z, w, limit, active)  # False when no run diverges
+            if bad is not False:  # 6. divergence: the run stops, its later samples stay NaN
                 n_valid = xp.where(bad, k + 1, n_valid)
                 active = active & xp.not_(bad)
                 z = xp.where(bad, 0.0, z)

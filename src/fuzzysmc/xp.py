@@ -68,8 +68,10 @@ class Arrays:
 
     @staticmethod
     def diverged(z: Any, w: Any, limit: Any, active: Any) -> Any:
-        """``active & ~(isfinite(z) & isfinite(w) & (|z| <= limit))``: the runs that diverge now."""
-        return active & ~(np.isfinite(z) & np.isfinite(w) & (abs(z) <= limit))
+        """``active & ~(isfinite(z) & isfinite(w) & (|z| <= limit))``, the runs that diverge now;
+        ``False`` when none does."""
+        bad = active & ~(np.isfinite(z) & np.isfinite(w) & (abs(z) <= limit))
+        return bad if bad.any() else False
 
     @staticmethod
     def clip(x: Any, lo: float, hi: float) -> Any:
@@ -137,8 +139,8 @@ class Floats:
 
     @staticmethod
     def floor(x: float) -> float:
-        """``np.floor`` as a float (``±inf`` and NaN unchanged)."""
-        return float(math.floor(x)) if math.isfinite(x) else x
+        """``np.floor`` as a float (``±0``, ``±inf`` and NaN unchanged)."""
+        return float(math.floor(x)) if math.isfinite(x) and x != 0.0 else x
 
     @staticmethod
     def copy(x: float) -> float:
