@@ -16,7 +16,7 @@ import threading
 from typing import Any
 
 import numpy as np
-from _common import Table, best_time, optional_import
+from _common import Table, best_time, best_times, optional_import
 
 import fuzzysmc
 from fuzzysmc import native as cb
@@ -238,21 +238,28 @@ def run(quick: bool) -> Table:
         "FuzzySystem.evaluate_array",
     )
     n_scalar = 4_000 if quick else 40_000
-    add(
-        "fuzzysmc Python scalar",
-        lambda xs: np.array([fis.evaluate(e=float(a), e_dot=float(b)) for a, b in xs]),
-        n_scalar,
-        "FuzzySystem.evaluate per point",
-        repeat=2,
-    )
     plain = _plain_float(fis)
-    add(
-        "plain-float Python, hand-written",
-        lambda xs: np.array([plain(float(a), float(b)) for a, b in xs]),
-        n_scalar,
-        "the same system coded by hand (triangles, min, weighted average)",
-        repeat=2,
-    )
+    xs = x[:n_scalar]
+    pts = [(float(a), float(b)) for a, b in xs]
+    pair = {  # timed in interleaved rounds: both see the same machine load
+        "fuzzysmc Python scalar": (
+            lambda: [fis.evaluate(e=a, e_dot=b) for a, b in pts],
+            "FuzzySystem.evaluate per point",
+        ),
+        "plain-float Python, hand-written": (
+            lambda: [plain(a, b) for a, b in pts],
+            "the same system coded by hand (triangles, min, weighted average)",
+        ),
+    }
+    times = best_times({name: fn for name, (fn, _) in pair.items()}, rounds=5)
+    for name, (fn, note) in pair.items():
+        dev = float(np.max(np.abs(np.asarray(fn()) - ref[:n_scalar])))
+        table.add(
+            name,
+            n_scalar / times[name],
+            "eval/s",
+            f"{note}; max abs diff vs C {dev:.1e} (n = {n_scalar:,}); interleaved rounds",
+        )
     r = table.value("plain-float Python, hand-written") / table.value("fuzzysmc Python scalar")
     table.notes.append(
         f"FuzzySystem.evaluate / hand-written plain float: {r:.2f}x the time per evaluation "

@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 
 from fuzzysmc.plants.depth import heave_acceleration
-from fuzzysmc.plants.heave import HeaveParams, derivatives, rk4_step, simulate_zoh
+from fuzzysmc.plants.heave import (
+    HeaveParams,
+    acceleration_source,
+    compile_function,
+    derivatives,
+    rk4_step,
+    simulate_zoh,
+)
 
 
 def test_linear_damping_step_response_closed_form() -> None:
@@ -59,3 +66,22 @@ def test_time_varying_disturbance_is_evaluated_at_stage_times() -> None:
         x = tuple(float(v) for v in rk4_step(0.1 * k, x, 0.1, 0.0, lambda t: -2.0 * 3.0 * t, p))
     assert x[1] == pytest.approx(3.0 * 1.0**2 / 2, rel=1e-12)
     assert x[0] == pytest.approx(3.0 * 1.0**3 / 6, rel=1e-12)
+
+
+def test_float_form_of_the_acceleration_is_the_same_bits() -> None:
+    """The plain-float form of acceleration_source (|w| without a call) equals the abs form for
+    signed zeros, infinities, NaN and ordinary values, in every combination with u and d."""
+
+    def fn(floats: bool) -> object:
+        expr = acceleration_source("w", "u", "d", "m", "c", "dl", "nw", floats)
+        return compile_function(["def a(w, u, d, m, c, dl, nw):", f"    return {expr}"], "a")
+
+    by_abs, by_cond = fn(False), fn(True)
+    vals = [0.0, -0.0, 0.37, -0.37, 1e200, -1e200, math.inf, -math.inf, math.nan]
+    for w in vals:
+        for u in (0.0, -0.0, 12.5):
+            for d in (0.0, -0.0, 3.0):
+                a = by_abs(w, u, d, 50.0, 250.0, 3.0, 0.5)  # type: ignore[operator]
+                b = by_cond(w, u, d, 50.0, 250.0, 3.0, 0.5)  # type: ignore[operator]
+                assert math.copysign(1.0, a) == math.copysign(1.0, b) or math.isnan(a)
+                assert a == b or (math.isnan(a) and math.isnan(b))

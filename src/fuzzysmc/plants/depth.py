@@ -325,7 +325,7 @@ class HeaveBatch:
                 thrust = x[2] if all_lag else f"f{stage}"
                 if not all_lag:
                     lines.append(f"{thrust} = where(has_lag, {x[2]}, u)")
-            acc = acceleration_source(w_r, thrust, f"d{at}", f"m{at}", f"c{at}", dl, nw)
+            acc = acceleration_source(w_r, thrust, f"d{at}", f"m{at}", f"c{at}", dl, nw, scalar)
             lines.append(f"k{stage}w = {acc}")
             if not lag:
                 return lines, (x[1], f"k{stage}w")

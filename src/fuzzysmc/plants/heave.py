@@ -75,12 +75,18 @@ def acceleration_source(
     d_q: str,
     d_l: str | None = None,
     net_weight: str | None = None,
+    floats: bool = False,
 ) -> str:
     """The model's acceleration as a Python expression over the given names: the one writing of
     ``w' = (u - d_q*w*|w| - d_l*w + net_weight - d) / mass``, in this order (a ``None`` term is
     skipped). :func:`heave_acceleration` and the simulator's integrator
-    (:class:`~fuzzysmc.plants.depth.HeaveBatch`) are compiled from it."""
-    acc = f"{u} - {d_q} * {w} * abs({w})"  # builtin abs: arrays and floats
+    (:class:`~fuzzysmc.plants.depth.HeaveBatch`) are compiled from it.
+
+    ``|w|`` is the builtin ``abs`` (arrays and floats); with ``floats`` (plain floats only) the
+    conditional ``w if w > 0.0 else 0.0 - w``, the same value for every ``w`` (``+0.0`` for
+    ``±0``, NaN for NaN) without a call."""
+    mag = f"({w} if {w} > 0.0 else 0.0 - {w})" if floats else f"abs({w})"
+    acc = f"{u} - {d_q} * {w} * {mag}"
     if d_l is not None:
         acc += f" - {d_l} * {w}"
     if net_weight is not None:
