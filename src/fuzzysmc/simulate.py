@@ -23,6 +23,7 @@ module holds the loop and the logging.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 from typing import Any
 
@@ -150,6 +151,18 @@ class _Log:
             table = np.array(self.rows, dtype=np.float64)
             for i, name in enumerate(TRACE_NAMES):
                 self.traces[name][0, : len(self.rows)] = table[:, 1 + i]
+        rows = self.signal_rows
+        first = list(rows[0]) if rows else []
+        if first and set(map(len, rows)) == {len(first)}:  # the same names every step?
+            try:
+                table = np.array(list(map(operator.itemgetter(*first), rows)), dtype=np.float64)
+            except KeyError:  # other names in some step
+                pass
+            else:
+                for i, name in enumerate(first):
+                    self.signals[name] = np.full((1, self.n_steps), np.nan)
+                    self.signals[name][0, : len(rows)] = table.reshape(len(rows), -1)[:, i]
+                return
         names = dict.fromkeys(name for row in self.signal_rows for name in row)
         nan, pad = math.nan, [math.nan] * (self.n_steps - len(self.signal_rows))
         for name in names:  # in order of first appearance, NaN where a step did not log it

@@ -306,3 +306,27 @@ def test_initial_gate_latches_alike_on_floats_after_a_rejected_step() -> None:
         for name in sf:
             np.testing.assert_array_equal(np.array([sf[name]]), sa[name], err_msg=name)
     assert type(cf._latched) is bool and cf._latched  # type: ignore[attr-defined]
+
+
+class _Sometimes:
+    """A float-flag user controller that logs a signal on some steps only, and reuses its dict."""
+
+    accepts_floats = True
+
+    def reset(self, n_runs: int, *, floats: bool = False) -> None:
+        self.sig: dict[str, object] = {}
+
+    def step(self, t: float, z: object, w: object, ref: RefSample) -> tuple[object, dict]:
+        self.sig.clear()
+        self.sig["e"] = ref.z_d - z  # type: ignore[operator]
+        if int(round(t * 100)) % 7 == 0:
+            self.sig["seventh"] = 0.0 * z + t  # type: ignore[operator]
+        return 60.0 * (ref.z_d - z) - 120.0 * w, self.sig  # type: ignore[operator]
+
+
+def test_signals_on_some_steps_and_a_reused_dict_floats_equal_arrays() -> None:
+    sc = fuzzysmc.load_scenario("paper_case1_smc", overrides={"simulation.t_final": 3.0})
+    a, b = _both(sc, _Sometimes())
+    _assert_same_bits(a, b)
+    assert list(a.signals) == ["e", "seventh"]
+    assert np.isnan(a.signals["seventh"][1]) and a.signals["seventh"][7] == 0.07
