@@ -201,9 +201,9 @@ def simulate_runs(
         ``None``: the controller acts on the true state (the paper's study), and no run may have a
         sensor.
     floats
-        ``None`` (default): a single run without the array-only parts runs on floats, anything else
-        on arrays; ``False``: always on arrays (the parity tests compare both paths); ``True``:
-        floats, and a ``ValueError`` when the batch cannot.
+        ``None`` (default): a single run on floats (unless it has a user plant or an estimator
+        that takes arrays only), anything else on arrays; ``False``: always on arrays (the parity
+        tests compare both paths); ``True``: floats, and a ``ValueError`` when the batch cannot.
     plant_model
         A user plant (:class:`~fuzzysmc.plants.user.PlantModel`) whose acceleration replaces the
         heave model; ``None``: the runs' own plants.
