@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, NamedTuple, cast
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -275,12 +275,6 @@ class HeaveBatch:
         payload's step) and the damping Eq. (11) uses at that stage."""
         m = self.mass(t) if held.m_off is None else self.mass(t) + held.m_off
         return self.force(t, held.d), m, self.damping(t)
-
-    def accel(self, t: float, w: FloatArray, force: FloatArray, held: Held) -> FloatArray:
-        """``w'`` (m/s²) at stage time ``t`` for heave velocity ``w`` and hull force ``force``."""
-        w_r = w if held.v_c is None else w - held.v_c
-        d, m, c = self.stage(t, held)
-        return cast(FloatArray, heave_acceleration(w_r, force, d, m, c, self.d_l, self.net_weight))
 
     def clamp_surface(
         self, z: FloatArray, w: FloatArray
