@@ -398,7 +398,7 @@ def _python_rows(table: Table, kind: str, label: str, n_py: int, rounds: int) ->
 
 def run(quick: bool) -> Table:
     n_py = 10_000 if quick else N_STEPS
-    rounds = 5 if quick else 3
+    rounds = 7 if quick else 3
     n_c = 20_000 if quick else N_STEPS
     table = Table(
         f"(b) One closed-loop run, time per {N_STEPS:,} control steps (case 1, RK4 x 10 sub-steps)",

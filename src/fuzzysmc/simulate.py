@@ -359,22 +359,21 @@ def simulate_runs(
                 and (j0 + sub_last) // hold == j0 // hold
             ):  # 4. the held parts stay over the period: its RK4 sub-steps in one call
                 z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
-                sub_loop = 0
             else:
-                held, noise_j, sub_loop = held0, noise0, sub
+                held, noise_j = held0, noise0
                 if surfaced is not None:
                     surfaced = col([0.0] * n_runs)
-            for i in range(sub_loop):  # 4. RK4 sub-steps, the command held
-                ts = t + i * h
-                if i:
-                    noise_i = sample(j0 + i)
-                    if noise_i is not noise_j or plant_parts:  # else the same held parts
-                        held, noise_j = ext_held(j0 + i, ts, z, noise_i), noise_i
-                z, w, ua = rk4(ts, h, z, w, ua, u_t, held)
-                if surfaced is not None:  # the surface: z >= 0 after each sub-step (arrays)
-                    z, w, hit = plant.clamp_surface(z, w)
-                    if hit is not None:
-                        surfaced = xp.where(hit, 1.0, surfaced)
+                for i in range(sub):  # 4. RK4 sub-steps, the command held
+                    ts = t + i * h
+                    if i:
+                        noise_i = sample(j0 + i)
+                        if noise_i is not noise_j or plant_parts:  # else the same held parts
+                            held, noise_j = ext_held(j0 + i, ts, z, noise_i), noise_i
+                    z, w, ua = rk4(ts, h, z, w, ua, u_t, held)
+                    if surfaced is not None:  # the surface: z >= 0 after each sub-step
+                        z, w, hit = plant.clamp_surface(z, w)
+                        if hit is not None:
+                            surfaced = xp.where(hit, 1.0, surfaced)
             bad = diverged(z, w, limit, active)  # False when no run diverges
             if bad is not False:  # 6. divergence: the run stops, its later samples stay NaN
                 n_valid = xp.where(bad, k + 1, n_valid)
