@@ -7,10 +7,12 @@ one NumPy pass per step. A diverging run (non-finite state or ``|z| > depth_limi
 it never raises inside the loop. Non-finite values follow ``docs/architecture.md``
 ("Non-finite values").
 
-A single run without an estimator, a thruster curve, waves, a current or a payload drop runs the
-same loop on plain Python floats (:mod:`fuzzysmc.xp`: NumPy's per-call cost would be most of the
-time of arrays of one element); so does the controller when its class accepts floats (``accepts_floats``:
-SMC and the fuzzy-tuned SMC), else it is stepped on arrays of one run. The results are the same bits.
+A single run (of the heave model: a user plant stays on arrays) runs the same loop on plain
+Python floats (:mod:`fuzzysmc.xp`: NumPy's per-call cost would be most of the time of arrays of one
+element): the plant, the realism parts (:meth:`~fuzzysmc.realism.RealismBatch.use_floats`) and the
+built-in controllers and estimators are written once over ``xp``. A controller or estimator whose
+class does not accept floats (``accepts_floats``) is stepped on arrays of one run (an estimator that
+does not: the run goes on arrays). The results are the same bits.
 
 The models that run are those of :mod:`fuzzysmc.plants` (:class:`~fuzzysmc.plants.depth.HeaveBatch`
 integrates with the one RK4 of :mod:`fuzzysmc.plants.heave` and clamps at the surface) and
@@ -21,6 +23,7 @@ module holds the loop and the logging.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 from typing import Any
 
@@ -89,32 +92,24 @@ class _Noise:
 
 
 class _OnArrays:
-    """A controller that takes arrays, stepped on arrays of one run by the float loop."""
+    """A controller that takes arrays, stepped on arrays of one run by the float loop.
+
+    ``refs`` are the run's reference samples as arrays of one run (views into one table, as on the
+    batch path); ``z`` and ``w`` are fresh arrays every step (the controller may keep them).
+    """
 
     def __init__(self, controller: Controller) -> None:
         self.controller = controller
 
     def step(self, t: float, z: float, w: float, ref: RefSample) -> tuple[float, dict[str, float]]:
-        one = np.array  # a fresh array per value: the controller may keep them
-        u, sig = self.controller.step(
-            t,
-            one((z,)),
-            one((w,)),
-            RefSample(one((ref.z_d,)), one((ref.zd_dot,)), one((ref.zd_ddot,))),
-        )
+        u, sig = self.controller.step(t, np.array((z,)), np.array((w,)), ref)
         as_float = FLOATS.as_float
         return as_float(u), {name: as_float(v) for name, v in sig.items()} if sig else {}
 
 
-def _on_floats(runs: Sequence[RunSpec], ext: RealismBatch, estimator: Estimator | None) -> bool:
-    """Whether the batch runs on floats: one run, none of the parts that only exist on arrays."""
-    return (
-        len(runs) == 1
-        and estimator is None
-        and not ext.any_plant
-        and not ext.any_thruster
-        and not runs[0].plant.surface
-    )
+def _on_floats(runs: Sequence[RunSpec], estimator: Estimator | None) -> bool:
+    """Whether the batch runs on floats: one run, and no estimator that takes arrays only."""
+    return len(runs) == 1 and (estimator is None or accepts_floats(estimator))
 
 
 class _Log:
@@ -130,23 +125,21 @@ class _Log:
         self.signals: dict[str, FloatArray] = {}
         self.rows: list[tuple[Any, ...]] = []
         self.signal_rows: list[dict[str, Any]] = []
+        #: ``put((k, *values))``: the traces of :data:`TRACE_NAMES` at step ``k``, in that order
+        #: (one run on floats: a row appended).
+        self.put = self.rows.append if scalar else self._put
 
     def trace(self, name: str, k: int, value: FloatArray) -> None:
-        """Trace ``name`` at step ``k`` (the traces beyond :data:`TRACE_NAMES`; arrays only)."""
+        """Trace ``name`` at step ``k`` (the traces beyond :data:`TRACE_NAMES`)."""
         self.traces[name][:, k] = value
 
-    def sample(self, k: int, values: tuple[Any, ...]) -> None:
-        """The traces of :data:`TRACE_NAMES` at step ``k``, in that order."""
-        if self.scalar:
-            self.rows.append(values)
-            return
-        for name, value in zip(TRACE_NAMES, values, strict=True):
+    def _put(self, row: tuple[Any, ...]) -> None:
+        k = row[0]
+        for name, value in zip(TRACE_NAMES, row[1:], strict=True):
             self.traces[name][:, k] = value
 
     def signal(self, k: int, values: dict[str, FloatArray]) -> None:
-        if self.scalar:
-            self.signal_rows.append(dict(values))  # a controller may reuse its dict
-            return
+        """The signals of step ``k`` (arrays; one run on floats appends to ``signal_rows``)."""
         for name, val in values.items():
             if name not in self.signals:
                 self.signals[name] = np.full((self.n_runs, self.n_steps), np.nan)
@@ -157,7 +150,19 @@ class _Log:
         if self.scalar and self.rows:
             table = np.array(self.rows, dtype=np.float64)
             for i, name in enumerate(TRACE_NAMES):
-                self.traces[name][0, : len(self.rows)] = table[:, i]
+                self.traces[name][0, : len(self.rows)] = table[:, 1 + i]
+        rows = self.signal_rows
+        first = list(rows[0]) if rows else []
+        if first and set(map(len, rows)) == {len(first)}:  # the same names every step?
+            try:
+                table = np.array(list(map(operator.itemgetter(*first), rows)), dtype=np.float64)
+            except KeyError:  # other names in some step
+                pass
+            else:
+                for i, name in enumerate(first):
+                    self.signals[name] = np.full((1, self.n_steps), np.nan)
+                    self.signals[name][0, : len(rows)] = table.reshape(len(rows), -1)[:, i]
+                return
         names = dict.fromkeys(name for row in self.signal_rows for name in row)
         nan, pad = math.nan, [math.nan] * (self.n_steps - len(self.signal_rows))
         for name in names:  # in order of first appearance, NaN where a step did not log it
@@ -196,9 +201,9 @@ def simulate_runs(
         ``None``: the controller acts on the true state (the paper's study), and no run may have a
         sensor.
     floats
-        ``None`` (default): a single run without the array-only parts runs on floats, anything else
-        on arrays; ``False``: always on arrays (the parity tests compare both paths); ``True``:
-        floats, and a ``ValueError`` when the batch cannot.
+        ``None`` (default): a single run on floats (unless it has a user plant or an estimator
+        that takes arrays only), anything else on arrays; ``False``: always on arrays (the parity
+        tests compare both paths); ``True``: floats, and a ``ValueError`` when the batch cannot.
     plant_model
         A user plant (:class:`~fuzzysmc.plants.user.PlantModel`) whose acceleration replaces the
         heave model; ``None``: the runs' own plants.
@@ -213,14 +218,16 @@ def simulate_runs(
         return []
     n_steps, sub, h, dt = timing.n_steps, timing.substeps, timing.h, timing.dt
     ext = RealismBatch(runs, timing, with_estimator=estimator is not None)
-    scalar = plant_model is None and _on_floats(runs, ext, estimator)
+    scalar = plant_model is None and _on_floats(runs, estimator)
     if floats is not None:
         if floats and not scalar:
             raise ValueError(
-                "floats=True needs one run of the heave model without an estimator, thruster "
-                "curve, waves, current, payload drop or surface"
+                "floats=True needs one run of the heave model (no user plant) and no estimator "
+                "that takes arrays only"
             )
         scalar = floats
+    if scalar:
+        ext.use_floats()
     xp = FLOATS if scalar else ARRAYS
     held_noise = _Noise(runs, timing, noise)
     if not scalar:
@@ -239,6 +246,8 @@ def simulate_runs(
     limit = col([r.plant.depth_limit for r in runs])
     u_max = col([r.actuator.thrust_max for r in runs])
     du_max = col([r.actuator.rate_max for r in runs]) * dt  # N per control period
+    # no rate limit and no saturation: the finite command passes min/max unchanged (same bits)
+    limited = not (xp.all(du_max == math.inf) and xp.all(u_max == math.inf))
 
     t_grid = np.arange(n_steps, dtype=np.float64) * dt
     ref_z, ref_v, ref_a = (np.empty((n_runs, n_steps)) for _ in range(3))
@@ -261,6 +270,7 @@ def simulate_runs(
     active: Any = True if scalar else np.ones(n_runs, dtype=bool)
     n_valid: Any = n_steps if scalar else np.full(n_runs, n_steps, dtype=np.int64)
     ctrl: Any = controller
+    array_refs: list[RefSample] | None = None  # the references of a controller on arrays
     if not scalar:
         controller.reset(n_runs)
         refs = (list(ref_z.T), list(ref_v.T), list(ref_a.T))
@@ -271,16 +281,27 @@ def simulate_runs(
         else:
             controller.reset(1)
             ctrl = _OnArrays(controller)
+            make = tuple.__new__  # RefSample without its Python __new__
+            array_refs = [make(RefSample, r) for r in zip(ref_z.T, ref_v.T, ref_a.T, strict=True)]
     ref_zk, ref_vk, ref_ak = refs
     if estimator is not None:
-        estimator.reset(n_runs)
-    y_meas = np.zeros(n_runs)
-    surfaced = np.zeros(n_runs) if plant.any_surface else None
+        if scalar:
+            estimator.reset(1, floats=True)  # type: ignore[call-arg]
+        else:
+            estimator.reset(n_runs)
+    y_meas = col([0.0] * n_runs)
+    surfaced = col([0.0] * n_runs) if plant.any_surface else None
 
     sample, ext_held, rk4, plant_parts = held_noise.sample, ext.held, plant.rk4, ext.any_plant
+    advance, put, thrust = plant.advance, log.put, ext.thrust if ext.any_thruster else None
+    hold, sub_last, diverged = held_noise.hold, sub - 1, xp.diverged
+    last_noise: Any = None
+    sine, lag, signal_rows = plant.any_sine, plant.any_lag, log.signal_rows
     with np.errstate(over="ignore", invalid="ignore"):
-        for k, t in enumerate(t_grid.tolist()):
-            ref = RefSample(ref_zk[k], ref_vk[k], ref_ak[k])
+        make_ref = tuple.__new__  # RefSample(z_d, zd_dot, zd_ddot) without its Python __new__
+        steps = zip(t_grid.tolist(), ref_zk, ref_vk, ref_ak, strict=True)
+        for k, (t, r_z, r_v, r_a) in enumerate(steps):
+            ref = make_ref(RefSample, (r_z, r_v, r_a))
             if (
                 estimator is not None
             ):  # 2. sensor, 3. estimator, then the controller on (z_hat, w_hat)
@@ -291,54 +312,70 @@ def simulate_runs(
                 log.trace("z_hat", k, z_in)
                 log.trace("w_hat", k, w_in)
                 sig = dict(est_sig)
-                u_c, ctrl_sig = controller.step(t, z_in, w_in, ref)
+                u_c, ctrl_sig = ctrl.step(t, z_in, w_in, array_refs[k] if array_refs else ref)
                 sig.update(ctrl_sig)
             else:
-                u_c, sig = ctrl.step(t, z, w, ref)
-            u_c = xp.as_float(u_c)
+                u_c, sig = ctrl.step(t, z, w, array_refs[k] if array_refs else ref)
+            if type(u_c) is not float:
+                u_c = xp.as_float(u_c)
             u_in = u_c  # a non-finite command (user controllers only) reaches the actuator as 0
-            if not xp.all(xp.isfinite(u_c)):
+            if not xp.all_finite(u_c):
                 u_in = xp.where(xp.isfinite(u_c), u_c, 0.0)
-            u_s = rate_limit_saturate(u_in, u_prev, du_max, u_max)
+            u_s = rate_limit_saturate(u_in, u_prev, du_max, u_max) if limited else u_in
             u_prev = u_s
-            u_t = ext.thrust(u_s)  # produced thrust (dead-band, map); u_s itself when neither
+            u_t = thrust(u_s) if thrust else u_s  # produced thrust (dead-band, map)
             j0 = k * sub
             noise0 = sample(j0)
-            held0 = ext_held(j0, t, z, noise0)
-            log.sample(  # 5. the sample of t_k, in the order of TRACE_NAMES
-                k,
+            if plant_parts or noise0 is not last_noise:  # else the last period's held parts
+                held0, last_noise = ext_held(j0, t, z, noise0), noise0
+                d_t = None if sine else plant.force(t, held0.d)
+            if sine:
+                d_t = plant.force(t, held0.d)
+            put(  # 5. the sample of t_k, in the order of TRACE_NAMES
                 (
+                    k,
                     z,
                     w,
-                    ref.z_d,
-                    ref.zd_dot,
+                    r_z,
+                    r_v,
                     u_c,
                     u_s,
-                    plant.thrust(ua, u_t),
-                    plant.force(t, held0.d),
+                    plant.thrust(ua, u_t) if lag else u_t,
+                    d_t,
                 ),
             )
             if held0.v_c is not None:
                 log.trace("current", k, held0.v_c)
             if surfaced is not None:  # 1 when the surface clamped z during period k - 1
                 log.trace("surfaced", k, surfaced)
-            log.signal(k, sig)
-            held, noise_j = held0, noise0
-            if surfaced is not None:
-                surfaced = np.zeros(n_runs)
-            for i in range(sub):  # 4. RK4 sub-steps, the command held
-                ts = t + i * h
-                if i:
-                    noise_i = sample(j0 + i)
-                    if noise_i is not noise_j or plant_parts:  # else the same held parts
-                        held, noise_j = ext_held(j0 + i, ts, z, noise_i), noise_i
-                z, w, ua = rk4(ts, h, z, w, ua, u_t, held)
-                if surfaced is not None:  # the surface: z >= 0 after each sub-step (arrays)
-                    z, w, hit = plant.clamp_surface(z, w)
-                    if hit is not None:
-                        surfaced = np.where(hit, 1.0, surfaced)
-            bad = active & xp.not_(xp.isfinite(z) & xp.isfinite(w) & (abs(z) <= limit))
-            if xp.any(bad):  # 6. divergence: the run stops, its later samples stay NaN
+            if scalar:
+                signal_rows.append(dict(sig))  # a controller may reuse its dict
+            else:
+                log.signal(k, sig)
+            if (
+                surfaced is None
+                and not plant_parts
+                and hold
+                and (j0 + sub_last) // hold == j0 // hold
+            ):  # 4. the held parts stay over the period: its RK4 sub-steps in one call
+                z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
+            else:
+                held, noise_j = held0, noise0
+                if surfaced is not None:
+                    surfaced = col([0.0] * n_runs)
+                for i in range(sub):  # 4. RK4 sub-steps, the command held
+                    ts = t + i * h
+                    if i:
+                        noise_i = sample(j0 + i)
+                        if noise_i is not noise_j or plant_parts:  # else the same held parts
+                            held, noise_j = ext_held(j0 + i, ts, z, noise_i), noise_i
+                    z, w, ua = rk4(ts, h, z, w, ua, u_t, held)
+                    if surfaced is not None:  # the surface: z >= 0 after each sub-step
+                        z, w, hit = plant.clamp_surface(z, w)
+                        if hit is not None:
+                            surfaced = xp.where(hit, 1.0, surfaced)
+            bad = diverged(z, w, limit, active)  # False when no run diverges
+            if bad is not False:  # 6. divergence: the run stops, its later samples stay NaN
                 n_valid = xp.where(bad, k + 1, n_valid)
                 active = active & xp.not_(bad)
                 z = xp.where(bad, 0.0, z)
