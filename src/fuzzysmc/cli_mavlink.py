@@ -36,10 +36,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "(no depth > 0.5 s, no heartbeat > 2 s, --max-depth, non-finite values, Ctrl-C/SIGTERM "
         "-> neutral). Never arms nor changes mode unless asked. Contract: docs/mavlink.md.",
         epilog="examples:\n"
+        "  fuzzysmc design bluerov2_heavy --step 5 --out rov5.toml\n"
         "  fuzzysmc mavlink-sim bluerov2_heavy --listen udpin:127.0.0.1:14660 &\n"
-        "  fuzzysmc mavlink bluerov2_heavy_depth5 --connect udpout:127.0.0.1:14660 "
-        "--duration 60\n"
-        "  fuzzysmc mavlink bluerov2_heavy_depth5 --connect udpin:0.0.0.0:14550 --target 2 "
+        "  fuzzysmc mavlink rov5.toml --connect udpout:127.0.0.1:14660 --duration 60\n"
+        "  fuzzysmc mavlink rov5.toml --connect udpin:0.0.0.0:14550 --target 2 "
         "--max-depth 4 --log dive.csv\n"
         "exit codes: 0 done, 2 usage, 3 failsafe stop, 130 SIGINT, 143 SIGTERM\n",
         formatter_class=_formatter,

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 SPEED = 10.0  # both processes' clocks run 10x faster than the wall clock
-WALL_LIMIT = 40.0  # s, no process of a test lives longer
+WALL_MARGIN = 40.0  # s of wall time beyond the simulator's duration: no process lives longer
 
 
 def free_udp_port() -> int:
@@ -62,6 +62,7 @@ def read_csv(path: Path) -> list[dict[str, str]]:
 
 def loopback(
     tmp: Path,
+    scenario: Path,
     bridge_args: list[str],
     sim_args: Sequence[str] = (),
     sim_duration: float = 30.0,
@@ -69,8 +70,8 @@ def loopback(
 ) -> Run:
     """Start the simulator, then the bridge; optionally signal the bridge once it controls.
 
-    Both stop by themselves (``--duration``); any process still alive after ``WALL_LIMIT`` is
-    killed and the run fails.
+    Both stop by themselves (``--duration``); any process still alive ``WALL_MARGIN`` s after the
+    simulator's duration (in wall time) is killed and the run fails.
     """
     port = free_udp_port()
     sim_log, log, summary = tmp / "sim.csv", tmp / "bridge.csv", tmp / "bridge.json"
@@ -84,13 +85,13 @@ def loopback(
     )  # fmt: skip
     bridge = subprocess.Popen(
         fuzzysmc_command(
-            "mavlink", "bluerov2_heavy_depth5", "--connect", f"udpout:127.0.0.1:{port}",
+            "mavlink", str(scenario), "--connect", f"udpout:127.0.0.1:{port}",
             "--speed", str(SPEED), "--wait", "20", "--log", str(log), "--json", str(summary),
             *bridge_args,
         ),
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(),
     )  # fmt: skip
-    deadline = time.monotonic() + WALL_LIMIT
+    deadline = time.monotonic() + sim_duration / SPEED + WALL_MARGIN
     try:
         err_lines: list[str] = []
         if send_signal is not None:

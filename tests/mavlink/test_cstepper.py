@@ -26,6 +26,7 @@ from fuzzysmc.native import controller_replay, load_library
 from fuzzysmc.scenario import Scenario
 from fuzzysmc.vehicles import load_vehicle
 from tests.c_runtime import requires_c_runtime
+from tests.mavlink.designed import designed_file, designed_scenario
 
 pytestmark = requires_c_runtime()
 
@@ -41,22 +42,26 @@ PID = {
     "controller.pid.kd": 200.0,
     "controller.pid.u_limit": 200.0,
 }
+DESIGNED = "designed"  # tests.mavlink.designed: fuzzysmc design bluerov2_heavy --step 5
 CASES: dict[str, tuple[str, dict[str, Any]]] = {
-    "smc": ("bluerov2_heavy_depth5", {}),
+    "smc": (DESIGNED, {}),
+    "fsmc_designed": (DESIGNED, {}),
     "fsmc": ("paper_case1_fsmc_all", {}),
     "fsmc_initial_gate": (
         "paper_case1_fsmc_intercept",
         {"controller.gating": "initial", "controller.error": "zd_minus_z"},
     ),
     "pid": ("paper_case1_smc", PID),
-    "super_twisting": ("bluerov2_heavy_depth5", {"controller.kind": "super_twisting"}),
-    "integral_smc": ("bluerov2_heavy_depth5", {"controller.kind": "integral_smc"}),
-    "cascaded": ("bluerov2_heavy_depth5", {"controller.kind": "cascaded"}),
+    "super_twisting": (DESIGNED, {"controller.kind": "super_twisting"}),
+    "integral_smc": (DESIGNED, {"controller.kind": "integral_smc"}),
+    "cascaded": (DESIGNED, {"controller.kind": "cascaded"}),
 }
 
 
 def _scenario(case: str) -> Scenario:
     name, overrides = CASES[case]
+    if name == DESIGNED:
+        return designed_scenario(overrides, "fsmc_all" if case == "fsmc_designed" else "smc")
     return fuzzysmc.load_scenario(name, overrides=overrides or None)
 
 
@@ -135,10 +140,10 @@ def test_c_stepper_equals_the_runtime_replay_bit_for_bit(case: str) -> None:
 
 
 def test_c_stepper_steps_fly_the_offline_loop_as_the_python_ones() -> None:
-    sc = fuzzysmc.load_scenario("bluerov2_heavy_depth5")
+    sc = designed_scenario()
     vehicle = load_vehicle("bluerov2_heavy")
     logs = [
-        offline_run(stepper, RateEstimator(sc, DT), vehicle, sc.reference, duration=40.0)
+        offline_run(stepper, RateEstimator(sc, DT), vehicle, sc.reference, duration=78.0)
         for stepper in (CStepper.from_scenario(sc, DT), PythonStepper.from_scenario(sc, DT))
     ]
     c_rows, py_rows = (log.rows for log in logs)
@@ -152,7 +157,7 @@ def test_c_stepper_steps_fly_the_offline_loop_as_the_python_ones() -> None:
 
 def test_the_state_is_the_runtimes_and_refuses_a_bad_configuration() -> None:
     clib = load_library()
-    sc = fuzzysmc.load_scenario("bluerov2_heavy_depth5")
+    sc = designed_scenario(controller="smc")
     stepper = CStepper.from_scenario(sc, DT)
     assert stepper.state.kind == "smc"
     assert stepper.state.signal_names[0] == "u" and "nonfinite" in stepper.state.signal_names
@@ -172,7 +177,7 @@ def test_the_bridge_uses_the_c_runtime_by_default(
     """``--stepper c`` (the default) without a runtime: exit 2 before any connection, naming
     the way out; ``--help`` documents the choice."""
     monkeypatch.setenv("FUZZYSMC_CLIB", str(tmp_path / "missing" / "libfsmc_sim_shared.so"))
-    args = ["mavlink", "bluerov2_heavy_depth5", "--connect", "udpout:127.0.0.1:9"]
+    args = ["mavlink", str(designed_file(tmp_path)), "--connect", "udpout:127.0.0.1:9"]
     for extra in ([], ["--stepper", "c"]):
         code = cli.main([*args, *extra])
         err = capsys.readouterr().err
@@ -192,7 +197,7 @@ def test_the_python_stepper_needs_no_runtime(
     monkeypatch.setenv("FUZZYSMC_CLIB", str(tmp_path / "missing" / "libfsmc_sim_shared.so"))
     port = free_udp_port()
     code = cli.main(
-        ["mavlink", "bluerov2_heavy_depth5", "--connect", f"udpout:127.0.0.1:{port}",
+        ["mavlink", str(designed_file(tmp_path)), "--connect", f"udpout:127.0.0.1:{port}",
          "--stepper", "python", "--wait", "2", "--speed", "10"]
     )  # fmt: skip
     out = capsys.readouterr().out

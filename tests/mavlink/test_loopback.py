@@ -12,6 +12,7 @@ import subprocess
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytest.importorskip("pymavlink")
@@ -22,7 +23,7 @@ from fuzzysmc.mavlink import (  # noqa: E402
     DEPTH_TIMEOUT,
     HEARTBEAT_TIMEOUT,
     NEUTRAL_REPEATS,
-    PythonStepper,
+    CStepper,
     RateEstimator,
     offline_run,
     z_to_thrust,
@@ -32,16 +33,23 @@ from fuzzysmc.mavlink.link import (  # noqa: E402
     open_link,
     send_heartbeat,
 )
-from fuzzysmc.mavlink.mapping import Z_SPAN  # noqa: E402
 from fuzzysmc.mavlink.physics import DEFAULT_STEP  # noqa: E402
 from fuzzysmc.vehicles import load_vehicle  # noqa: E402
 
+from .agreement import offline_scenario, tolerance  # noqa: E402
+from .designed import STEP, designed_file, designed_scenario  # noqa: E402
 from .loopback import SPEED, Run, free_udp_port, fuzzysmc_command, loopback, read_csv  # noqa: E402
 
-SCENARIO = fuzzysmc.load_scenario("bluerov2_heavy_depth5")
+SCENARIO = designed_scenario()  # fuzzysmc design bluerov2_heavy --step 5, made at test time
 VEHICLE = load_vehicle("bluerov2_heavy")
 RATE, TELEMETRY = 20.0, 10.0  # Hz: the bridge's and the simulator's defaults
 DT = 1.0 / RATE
+T_FINAL = SCENARIO.simulation.t_final  # s, the design's duration (6/lam + 10 s)
+
+
+@pytest.fixture
+def designed(tmp_path: Path) -> Path:
+    return designed_file(tmp_path)
 
 
 def _commands(run: Run, after: float = -math.inf) -> list[tuple[float, int]]:
@@ -66,83 +74,67 @@ def _slack(run: Run) -> float:
     return 2.0 * DT + float(run.summary["max_lateness"]) + SIM_ALLOWANCE
 
 
-def tolerances(max_lateness: float) -> tuple[float, float, float]:
-    """``(τ, ΔIAE, Δt_settle)`` allowed between the loopback run and the offline run.
-
-    * Timing: a sample is up to one telemetry period old when a tick uses it (the offline run
-      samples at the tick), a command waits up to one integration step to act, and the link adds
-      the transport and scheduling delay, bounded by the worst tick lateness the bridge measured:
-      ``τ = 1/telemetry + h + lateness + 1/rate`` (the last term: a tick's phase against the
-      telemetry). A response delayed by ``τ`` changes the IAE of a monotone ``Δz`` step by at
-      most ``Δz τ`` and its settling time by ``τ``.
-    * Command quantisation: ``z`` rounds the thrust by at most half a step,
-      ``δu = n max_down / ((1 - δ) 1000)`` (the larger, downward step). Inside the boundary layer
-      the surface moves by ``φ δu / k`` and the error by ``φ δu / (k λ)``: at most
-      ``T φ δu / (k λ)`` of IAE over the run, and ``δe / (λ band)`` of settling time where the
-      error enters the 2 % band at the speed ``λ band``.
-    """
-    c = SCENARIO.controller
-    step = SCENARIO.reference.scale
-    tau = 1.0 / TELEMETRY + DEFAULT_STEP + max_lateness + DT
-    du = (
-        VEHICLE.n_thrusters
-        * VEHICLE.thruster.max_down
-        / ((1.0 - VEHICLE.thruster.deadband) * 2 * Z_SPAN)
-    )
-    de = c.phi * du / (c.k * c.lam)
-    band = 0.02 * step
-    t_final = SCENARIO.simulation.t_final
-    return tau, step * tau + t_final * de, tau + de / (c.lam * band) + DT
-
-
-def test_closed_loop_reaches_the_step_and_agrees_with_the_offline_run(tmp_path: Path) -> None:
-    run = loopback(tmp_path, ["--duration", "60"], sim_duration=75.0)
+@pytest.mark.parametrize("rate_source", ["vz", "estimator"])
+def test_closed_loop_reaches_the_step_and_agrees_with_the_offline_simulation(
+    designed: Path, tmp_path: Path, rate_source: str
+) -> None:
+    """The designed scenario over the link against ``fuzzysmc.simulate`` of the same scenario at
+    the same control rate (tests/mavlink/agreement.py, docs/mavlink.md: the tolerance)."""
+    run = loopback(
+        tmp_path, designed, ["--duration", f"{T_FINAL:g}", "--rate-source", rate_source],
+        sim_duration=T_FINAL + 15.0,
+    )  # fmt: skip
     assert run.bridge_code == 0, run.bridge_err
     assert "metrics: IAE" in run.bridge_out
     assert run.summary["stepper"] == "c" and "on the C runtime" in run.bridge_out  # the default
     m = run.summary["metrics"]
     assert m["status"] == "ok" and m["t_settle"] is not None
-    assert abs(float(run.log[-1]["depth"]) - 5.0) < 0.1  # reached the set point
+    assert abs(float(run.log[-1]["depth"]) - STEP) < 0.02 * STEP  # inside the 2 % band
     assert run.summary["saturated_periods"] == 0
     assert all(r["status"] == "ok" for r in run.log)
-    # the offline run: same controller, same heave model, from the state control started at
-    first = run.log[0]
-    ref = offline_run(
-        PythonStepper.from_scenario(SCENARIO, DT),
-        RateEstimator(SCENARIO, DT),
-        VEHICLE,
-        SCENARIO.reference,
-        rate=RATE,
-        telemetry_rate=TELEMETRY,
-        duration=60.0,
-        z0=float(first["depth"]),
-        w0=float(first["depth_rate"]),
-    ).metrics(SCENARIO.reference, DT, SCENARIO.controller.phi)
-    assert ref is not None
-    tau, d_iae, d_settle = tolerances(float(run.summary["max_lateness"]))
-    assert abs(m["iae"] - ref.iae) <= d_iae, (m["iae"], ref.iae, d_iae)
-    assert abs(m["t_settle"] - ref.t_settle) <= d_settle, (m["t_settle"], ref.t_settle, d_settle)
+    estimator = rate_source == "estimator"
+    sc = offline_scenario(designed, RATE, TELEMETRY, estimator)
+    ref = fuzzysmc.simulate(sc, backend="c")
+    rm = fuzzysmc.compute_metrics(ref)
+    tol = tolerance(
+        ref, sc, VEHICLE, TELEMETRY, float(run.summary["max_lateness"]), DEFAULT_STEP, estimator
+    )
+    assert abs(m["iae"] - rm.iae) <= tol.iae, (m["iae"], rm.iae, tol)
+    assert tol.settle[0] <= m["t_settle"] <= tol.settle[1], (m["t_settle"], rm.t_settle, tol)
+    # and the depth the bridge used stays inside the envelope around the offline depth
+    z = np.array([float(r["depth"]) for r in run.log])
+    n = min(z.size, ref.time.size)
+    gap = np.abs(z[:n] - ref.traces["z"][:n]) - tol.envelope[:n]
+    assert float(np.max(gap)) <= 0.0, float(np.max(gap))
 
 
-def test_the_quantisation_bound_covers_the_quantised_offline_run() -> None:
-    """The command-quantisation part of the tolerance, checked without the link."""
-    runs = [
-        offline_run(
-            PythonStepper.from_scenario(SCENARIO, DT), RateEstimator(SCENARIO, DT), VEHICLE,
-            SCENARIO.reference, quantise=q,
-        ).metrics(SCENARIO.reference, DT, SCENARIO.controller.phi)
-        for q in (False, True)
-    ]  # fmt: skip
-    tau, d_iae, d_settle = tolerances(0.0)
-    step = SCENARIO.reference.scale
-    a, b = runs
-    assert a is not None and b is not None
-    assert abs(a.iae - b.iae) <= d_iae - step * tau
-    assert abs(a.t_settle - b.t_settle) <= d_settle - tau
+def test_the_tolerance_covers_the_links_sampling_and_quantisation_without_the_link(
+    designed: Path,
+) -> None:
+    """The link-free loop (offline_run: the bridge's own control period, 10 Hz samples encoded as
+    on the wire, quantised z) lies within the tolerance with no lateness at all."""
+    for estimator in (False, True):
+        sc = offline_scenario(designed, RATE, TELEMETRY, estimator)
+        ref = fuzzysmc.simulate(sc, backend="c")
+        rm = fuzzysmc.compute_metrics(ref)
+        tol = tolerance(ref, sc, VEHICLE, TELEMETRY, 0.0, DEFAULT_STEP, estimator)
+        log = offline_run(
+            CStepper.from_scenario(sc, DT), RateEstimator(sc, DT), VEHICLE, sc.reference,
+            rate=RATE, telemetry_rate=TELEMETRY, duration=T_FINAL, use_vz=not estimator,
+            quantise=True,
+        )  # fmt: skip
+        lm = log.metrics(sc.reference, DT, sc.controller.phi)
+        assert lm is not None
+        assert abs(lm.iae - rm.iae) <= tol.iae
+        assert tol.settle[0] <= lm.t_settle <= tol.settle[1]
 
 
-def test_no_depth_gives_neutral_within_half_a_second_and_control_resumes(tmp_path: Path) -> None:
-    run = loopback(tmp_path, ["--duration", "14"], ["--fault", "depth@6+3"], sim_duration=20.0)
+def test_no_depth_gives_neutral_within_half_a_second_and_control_resumes(
+    designed: Path, tmp_path: Path
+) -> None:
+    run = loopback(
+        tmp_path, designed, ["--duration", "14"], ["--fault", "depth@6+3"], sim_duration=20.0
+    )
     assert run.bridge_code == 0, run.bridge_err
     t0 = _first_cmd(run)
     last_sample = max(float(r["time"]) for r in run.sim_rows("tel") if float(r["time"]) < t0 + 6)
@@ -157,9 +149,9 @@ def test_no_depth_gives_neutral_within_half_a_second_and_control_resumes(tmp_pat
     assert "no_depth" in {r["status"] for r in run.log}
 
 
-def test_lost_heartbeat_gives_neutral_within_two_seconds(tmp_path: Path) -> None:
+def test_lost_heartbeat_gives_neutral_within_two_seconds(designed: Path, tmp_path: Path) -> None:
     run = loopback(
-        tmp_path, ["--duration", "14"], ["--fault", "heartbeat@4.5+4"], sim_duration=20.0
+        tmp_path, designed, ["--duration", "14"], ["--fault", "heartbeat@4.5+4"], sim_duration=20.0
     )
     assert run.bridge_code == 0, run.bridge_err
     t0 = _first_cmd(run)
@@ -174,8 +166,8 @@ def test_lost_heartbeat_gives_neutral_within_two_seconds(tmp_path: Path) -> None
     assert any("failsafe: no heartbeat" in text for _, text in run.summary["events"])
 
 
-def test_max_depth_gives_neutral_and_a_failsafe_exit(tmp_path: Path) -> None:
-    run = loopback(tmp_path, ["--duration", "30", "--max-depth", "2"], sim_duration=40.0)
+def test_max_depth_gives_neutral_and_a_failsafe_exit(designed: Path, tmp_path: Path) -> None:
+    run = loopback(tmp_path, designed, ["--duration", "30", "--max-depth", "2"], sim_duration=40.0)
     assert run.bridge_code == 3, run.bridge_err
     assert "max depth 2 m exceeded" in run.summary["reason"]
     assert "exit 3" in run.bridge_out
@@ -189,8 +181,10 @@ def test_max_depth_gives_neutral_and_a_failsafe_exit(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(("sig", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_signals_send_neutral_three_times_then_exit(tmp_path: Path, sig: int, code: int) -> None:
-    run = loopback(tmp_path, [], sim_duration=60.0, send_signal=sig)
+def test_signals_send_neutral_three_times_then_exit(
+    designed: Path, tmp_path: Path, sig: int, code: int
+) -> None:
+    run = loopback(tmp_path, designed, [], sim_duration=60.0, send_signal=sig)
     assert run.bridge_code == code, run.bridge_err
     cmds = [z for _, z in _commands(run)]
     last_active = max(i for i, z in enumerate(cmds) if z != 500)
@@ -199,9 +193,15 @@ def test_signals_send_neutral_three_times_then_exit(tmp_path: Path, sig: int, co
     assert run.log and run.log[-1]["status"] == "ok"  # the log was still written
 
 
-def test_foreign_and_garbage_messages_are_ignored_and_counted(tmp_path: Path) -> None:
+def test_foreign_and_garbage_messages_are_ignored_and_counted(
+    designed: Path, tmp_path: Path
+) -> None:
     run = loopback(
-        tmp_path, ["--duration", "10", "--max-depth", "20"], ["--fault", "foreign@1"], 15.0
+        tmp_path,
+        designed,
+        ["--duration", "10", "--max-depth", "20"],
+        ["--fault", "foreign@1"],
+        15.0,
     )
     assert run.bridge_code == 0, run.bridge_err  # the 100 m depths of others never tripped it
     c = run.summary["counters"]
@@ -214,9 +214,13 @@ def test_foreign_and_garbage_messages_are_ignored_and_counted(tmp_path: Path) ->
     assert max(float(r["depth"]) for r in run.log) < 5.0
 
 
-def test_nonfinite_depth_stops_with_neutral(tmp_path: Path) -> None:
+def test_nonfinite_depth_stops_with_neutral(designed: Path, tmp_path: Path) -> None:
     run = loopback(
-        tmp_path, ["--duration", "10", "--depth-source", "vfr_hud"], ["--fault", "nan@3"], 15.0
+        tmp_path,
+        designed,
+        ["--duration", "10", "--depth-source", "vfr_hud"],
+        ["--fault", "nan@3"],
+        15.0,
     )
     assert run.bridge_code == 3, run.bridge_err
     assert "non-finite depth" in run.summary["reason"]
@@ -225,11 +229,11 @@ def test_nonfinite_depth_stops_with_neutral(tmp_path: Path) -> None:
     assert all(r["depth_rate"] not in ("", "nan") for r in run.log)
 
 
-def test_no_vehicle_exits_with_a_failsafe_status(tmp_path: Path) -> None:
+def test_no_vehicle_exits_with_a_failsafe_status(designed: Path, tmp_path: Path) -> None:
 
     port = free_udp_port()
     p = subprocess.run(
-        fuzzysmc_command("mavlink", "bluerov2_heavy_depth5", "--connect", f"udpout:127.0.0.1:{port}",
+        fuzzysmc_command("mavlink", str(designed), "--connect", f"udpout:127.0.0.1:{port}",
              "--speed", str(SPEED), "--wait", "5"),
         capture_output=True, text=True, timeout=30,
     )  # fmt: skip
@@ -237,13 +241,13 @@ def test_no_vehicle_exits_with_a_failsafe_status(tmp_path: Path) -> None:
     assert "no vehicle heartbeat within 5 s" in p.stdout
 
 
-def test_controller_nonfinite_status_gives_neutral(tmp_path: Path) -> None:
+def test_controller_nonfinite_status_gives_neutral(designed: Path, tmp_path: Path) -> None:
     """VFR_HUD carries no vz: forcing vz gives the controller a non-finite rate, hence neutral.
 
     Also asks for MANUAL mode and arming (the simulator ignores both): they must not fail.
     """
     args = ["--duration", "3", "--depth-source", "vfr_hud", "--rate-source", "vz"]
-    run = loopback(tmp_path, [*args, "--set-mode", "MANUAL", "--arm"], sim_duration=15.0)
+    run = loopback(tmp_path, designed, [*args, "--set-mode", "MANUAL", "--arm"], sim_duration=15.0)
     assert run.bridge_code == 0, run.bridge_err
     events = [text for _, text in run.summary["events"]]
     assert "mode MANUAL requested" in events and "arming requested" in events
@@ -252,11 +256,13 @@ def test_controller_nonfinite_status_gives_neutral(tmp_path: Path) -> None:
     assert {z for _, z in _commands(run)} == {500}
 
 
-def test_a_live_target_drives_an_ascent_through_the_upward_thrust_map(tmp_path: Path) -> None:
-    run = loopback(tmp_path, ["--duration", "40", "--target", "1"], ["--z0", "4"], 50.0)
+def test_a_live_target_drives_an_ascent_through_the_upward_thrust_map(
+    designed: Path, tmp_path: Path
+) -> None:
+    run = loopback(tmp_path, designed, ["--duration", "40", "--target", "1"], ["--z0", "4"], 50.0)
     assert run.bridge_code == 0, run.bridge_err
     assert float(run.log[0]["z_d"]) == 1.0 and float(run.log[0]["depth"]) > 3.5
-    assert abs(float(run.log[-1]["depth"]) - 1.0) < 0.05
+    assert abs(float(run.log[-1]["depth"]) - 1.0) < 0.02 * 3.0  # the 2 % band of the 3 m step
     ups = [int(r["z_command"]) for r in run.log if float(r["thrust"]) < 0.0]
     assert ups and all(z > 500 for z in ups)  # upward thrust is z above neutral
     assert "metrics" not in run.bridge_out.split("failsafes")[-1]  # no step metrics for a target

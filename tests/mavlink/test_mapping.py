@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,10 +20,12 @@ from fuzzysmc.mavlink import (
     z_to_thrust,
 )
 from fuzzysmc.mavlink.mapping import Z_SPAN
+from fuzzysmc.plants.actuator import apply_thrust_map
 from fuzzysmc.vehicles import load_vehicle
+from tests.mavlink.designed import designed_file, designed_scenario
 
 VEHICLE = load_vehicle("bluerov2_heavy")
-SCENARIO = "bluerov2_heavy_depth5"
+SCENARIO = designed_scenario()
 
 
 def test_neutral_and_ends_follow_ardusub_and_the_vehicle_file() -> None:
@@ -36,18 +39,24 @@ def test_neutral_and_ends_follow_ardusub_and_the_vehicle_file() -> None:
     assert z_to_thrust(VEHICLE, 468) > 0.0 and z_to_thrust(VEHICLE, 532) < 0.0
 
 
-def test_thrust_to_z_inverts_z_to_thrust_within_half_a_step() -> None:
+def test_thrust_to_z_produces_what_the_scenario_simulates_within_half_a_step() -> None:
+    """The oracle: the ``[actuator]`` a scenario with ``vehicle = "bluerov2_heavy"`` simulates
+    (saturation, then its thrust map, dead-band not compensated), applied to the same request."""
+    act = SCENARIO.actuator
+    assert act.thrust_map is not None
     lo, hi = VEHICLE.thrust_limits
     delta = VEHICLE.thruster.deadband
-    step_down = hi / ((1.0 - delta) * Z_SPAN)  # N per z step beyond the dead-band
-    step_up = -lo / ((1.0 - delta) * Z_SPAN)
-    for u in np.linspace(lo, hi, 2001):
+    step = hi / ((1.0 - delta) * Z_SPAN)  # N per z step beyond the dead-band (the larger, down)
+    inside = 0
+    for u in np.linspace(1.2 * lo, 1.2 * hi, 2001):
         cmd = thrust_to_z(VEHICLE, float(u))
-        assert not cmd.saturated
+        assert cmd.saturated == (u < lo or u > hi)
         assert cmd.thrust == z_to_thrust(VEHICLE, cmd.z)
-        if u != 0.0:
-            assert abs(cmd.thrust - u) <= 0.5 * (step_down if u > 0 else step_up) + 1e-9
-            assert cmd.thrust * u >= 0.0  # never the wrong way (0 at the dead-band edge)
+        u_s = float(np.clip(u, -act.thrust_max, act.thrust_max))
+        simulated = float(apply_thrust_map(np.array([u_s]), act.thrust_map)[0])
+        assert abs(cmd.thrust - simulated) <= 0.5 * step + 1e-9, (u, cmd, simulated)
+        inside += simulated == 0.0 and u != 0.0
+    assert inside > 0  # requests inside the dead-band: no thrust, as simulated
     zs = [thrust_to_z(VEHICLE, float(u)).z for u in np.linspace(lo, hi, 500)]
     assert all(a >= b for a, b in zip(zs, zs[1:], strict=False))  # more thrust down: lower z
 
@@ -63,17 +72,18 @@ def test_thrust_to_z_saturates_and_flags_and_neutral_for_nonfinite() -> None:
 
 
 def test_stepper_reports_the_controllers_nonfinite_status() -> None:
-    sc = fuzzysmc.load_scenario(SCENARIO)
+    sc = designed_scenario(controller="smc")
     st = PythonStepper.from_scenario(sc, 0.05)
     u, sig, status = st.step(0.0, math.nan, 0.0, 5.0, 0.0, 0.0)
     assert (u, status) == (0.0, "nonfinite") and sig["nonfinite"] == 1.0
     u, _, status = st.step(0.05, 0.0, 0.0, 5.0, 0.0, 0.0)
-    nom = sc.controller.nominal  # at rest, s/phi beyond the layer: u = d_hat + k
-    assert status == "ok" and u == pytest.approx(nom.disturbance + sc.controller.k)
+    nom = sc.controller.nominal  # at rest, s/phi beyond the layer: u = -(W - B) + d_hat + k
+    expected = -nom.net_weight + nom.disturbance + sc.controller.k
+    assert status == "ok" and u == pytest.approx(expected)
 
 
 def test_stepper_matches_the_batch_controller() -> None:
-    sc = fuzzysmc.load_scenario(SCENARIO)
+    sc = SCENARIO
     st = PythonStepper.from_scenario(sc, 0.05)
     ctrl = fuzzysmc.build_controller(sc.controller, 0.05)
     ctrl.reset(1)
@@ -85,13 +95,14 @@ def test_stepper_matches_the_batch_controller() -> None:
 
 
 def test_offline_loop_reaches_the_step_without_saturating() -> None:
-    sc = fuzzysmc.load_scenario(SCENARIO)
+    sc = SCENARIO
     log = offline_run(
-        PythonStepper.from_scenario(sc, 0.05), RateEstimator(sc, 0.05), VEHICLE, sc.reference
-    )
+        PythonStepper.from_scenario(sc, 0.05), RateEstimator(sc, 0.05), VEHICLE, sc.reference,
+        duration=sc.simulation.t_final,
+    )  # fmt: skip
     m = log.metrics(sc.reference, 0.05, sc.controller.phi)
     assert m is not None and m.status == "ok"
-    assert m.t_settle < 40.0 and m.overshoot_pct < 2.0
+    assert m.t_settle < sc.simulation.t_final and m.overshoot_pct < 2.0
     assert sum(r[7] for r in log.rows) == 0  # never saturated
     assert abs(log.rows[-1][1] - 5.0) < 0.1
 
@@ -105,10 +116,11 @@ def test_parse_fault() -> None:
             parse_fault(bad)
 
 
-def test_cli_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
-    code = cli.main(["mavlink", SCENARIO, "--connect", "udpout:127.0.0.1:9", "--rate", "0"])
+def test_cli_usage_errors_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    scenario = str(designed_file(tmp_path))
+    code = cli.main(["mavlink", scenario, "--connect", "udpout:127.0.0.1:9", "--rate", "0"])
     assert code == 2 and "--rate" in capsys.readouterr().err
-    code = cli.main(["mavlink", SCENARIO, "--connect", "udpout:127.0.0.1:9", "--vehicle", "nope"])
+    code = cli.main(["mavlink", scenario, "--connect", "udpout:127.0.0.1:9", "--vehicle", "nope"])
     assert code == 2 and "nope" in capsys.readouterr().err
     code = cli.main(["mavlink-sim", "bluerov2_heavy", "--listen", "udpin:x", "--fault", "x@1"])
     assert code == 2 and "--fault" in capsys.readouterr().err

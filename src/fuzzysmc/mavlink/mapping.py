@@ -7,6 +7,13 @@ down, the vehicle file's convention), and the vehicle file's thrust map turns ``
 controller (:func:`thrust_to_z`, with the saturation it implies) and the vehicle simulator
 (:func:`z_to_thrust`); nothing else converts between ``z`` and newtons.
 
+A thrust request ``u`` (N) is allocated as a scenario with ``vehicle = NAME`` simulates it
+(``fuzzysmc.scenario.vehicle``, the ``[actuator]`` thrust map): linearly through the vertical
+thrust limits, ``c = u / D`` down and ``c = u / U`` up (``D = n max_down``, ``U = n max_up``),
+clamped to ``[-1, 1]``. The dead-band is not compensated: a request inside it produces no thrust,
+on the vehicle as in ``fuzzysmc run``, so that what flies is what was simulated (``fuzzysmc
+design`` sizes the boundary layer for the dead-band).
+
 Assumed on the vehicle: ArduSub in MANUAL mode passes ``z`` linearly to the vertical thrusters
 (pilot gain 100 %, no input shaping), and forward thrust of the vertical T200s pushes down (the
 vehicle file's ``thruster.max_down`` note). ``docs/mavlink.md`` lists what to check.
@@ -17,11 +24,18 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numpy as np
-
 from fuzzysmc.vehicles import Vehicle
 
-__all__ = ["Z_MAX", "Z_MIN", "Z_NEUTRAL", "Z_SPAN", "ZCommand", "thrust_to_z", "z_to_thrust"]
+__all__ = [
+    "allocate",
+    "Z_MAX",
+    "Z_MIN",
+    "Z_NEUTRAL",
+    "Z_SPAN",
+    "ZCommand",
+    "thrust_to_z",
+    "z_to_thrust",
+]
 
 Z_NEUTRAL = 500
 """``MANUAL_CONTROL.z`` of zero vertical thrust."""
@@ -69,12 +83,26 @@ def z_to_thrust(vehicle: Vehicle, z: float) -> float:
     return float(vehicle.thrust(c)) + 0.0  # + 0.0: no negative zero
 
 
-def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
-    """The ``MANUAL_CONTROL.z`` nearest to a total vertical ``thrust`` request (N, positive down).
+def allocate(vehicle: Vehicle, thrust: float) -> float:
+    """The normalised command ``c`` in ``[-1, 1]`` of a finite thrust request (N): ``u / D`` down,
+    ``u / U`` up, after saturation to the vehicle's limits (the module docstring).
 
-    The request is saturated to the vehicle's limits (``Vehicle.thrust_limits``), inverted through the
-    thrust map (which steps over the dead-band) and rounded to the nearest integer ``z``; a
-    non-finite request gives neutral. The returned thrust is :func:`z_to_thrust` of that ``z``.
+    Raises ``ValueError`` for a vehicle with ideal (unlimited) thrusters: they have no scale.
+    """
+    lo, hi = vehicle.thrust_limits
+    if math.isinf(hi) or math.isinf(lo):
+        raise ValueError(f"vehicle {vehicle.name!r}: ideal thrusters have no MANUAL_CONTROL scale")
+    u = min(max(float(thrust), lo), hi)
+    return u / hi if u >= 0.0 else u / -lo
+
+
+def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
+    """The ``MANUAL_CONTROL.z`` of a total vertical ``thrust`` request (N, positive down).
+
+    The request is saturated to the vehicle's limits (``Vehicle.thrust_limits``), allocated
+    linearly, ``c = u / D`` down and ``u / U`` up (the module docstring), and rounded to the
+    nearest integer ``z = 500 - 500 c``; a non-finite request gives neutral. The returned thrust
+    is :func:`z_to_thrust` of that ``z`` (0 inside the dead-band).
 
     Examples
     --------
@@ -84,12 +112,13 @@ def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
     ZCommand(z=500, thrust=0.0, saturated=False)
     >>> thrust_to_z(v, 1000.0).z, thrust_to_z(v, -1000.0).z, thrust_to_z(v, 1000.0).saturated
     (0, 1000, True)
+    >>> thrust_to_z(v, 10.0)  # inside the dead-band (12.9 N down): no thrust
+    ZCommand(z=476, thrust=0.0, saturated=False)
     """
     if not math.isfinite(thrust):
         return ZCommand(Z_NEUTRAL, 0.0, False)
     lo, hi = vehicle.thrust_limits
     saturated = thrust > hi or thrust < lo
-    c = float(vehicle.command(np.clip(thrust, lo, hi)))
-    z = int(round(Z_NEUTRAL - Z_SPAN * c))
+    z = int(round(Z_NEUTRAL - Z_SPAN * allocate(vehicle, thrust)))
     z = min(max(z, Z_MIN), Z_MAX)
     return ZCommand(z, z_to_thrust(vehicle, z), saturated)

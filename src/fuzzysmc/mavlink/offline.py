@@ -4,21 +4,19 @@
 around :class:`~.physics.HeavePhysics` (the simulator's model) on an ideal schedule: control at
 ``rate``, a depth sample every ``rate / telemetry_rate`` periods taken at the control instant,
 encoded as on the wire (``relative_alt`` in mm, ``vz`` in cm/s), no noise, no latency. The thrust
-applied is the controller's request saturated to the vehicle's limits (``quantise=False``, the
-default) or the thrust of the quantised ``z`` (``quantise=True``). What a real link adds to this
-(command quantisation, the sample's age, the transport and scheduling delays) is what the
-loopback tests' tolerance covers (``docs/mavlink.md``, "Agreement with the offline run").
-
-The offline simulator of the scenario (``fuzzysmc run``) integrates the paper's plant form, which
-has no ``d_l`` nor ``W - B``; this loop integrates the vehicle file's full model instead.
+applied is the controller's continuous request through the vehicle's thrust map, as ``fuzzysmc
+run`` applies it (``quantise=False``, the default), or the thrust of the quantised ``z``
+(``quantise=True``). With a depth sample every period it is ``fuzzysmc run`` of a scenario with
+``vehicle = NAME`` at the same control rate; what the link adds to it (the telemetry rate, the
+wire's quantisation, the command's, the transport and scheduling delays) is what the loopback
+tests' tolerance covers (``docs/mavlink.md``, "Agreement with the offline simulation").
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
-
+from fuzzysmc.mavlink.mapping import allocate
 from fuzzysmc.mavlink.physics import DEFAULT_STEP, HeavePhysics
 from fuzzysmc.mavlink.records import ControlLog
 from fuzzysmc.mavlink.stepper import ControllerStepper, RateEstimator, decide
@@ -70,7 +68,6 @@ def offline_run(
     if abs(n_tel * telemetry_rate - rate) > 1e-9 * rate or abs(n_sub * h - dt) > 1e-9 * dt:
         raise ValueError("rate/telemetry_rate and (1/rate)/h must be integers")
     phys = HeavePhysics(vehicle, z0=z0, w0=w0, h=h)
-    lo, hi = vehicle.thrust_limits
     stepper.reset()
     estimator.reset()
     log = ControlLog()
@@ -85,7 +82,10 @@ def offline_run(
         s = reference.sample(t)
         ref = (float(s.z_d[0]), float(s.zd_dot[0]), float(s.zd_ddot[0]))
         d = decide(stepper, estimator, vehicle, t, ref, depth, vz, fresh, u_prev, use_vz)
-        applied = d.thrust if quantise or d.status != "ok" else float(np.clip(d.request, lo, hi))
+        if quantise or d.status != "ok":
+            applied = d.thrust
+        else:  # the continuous command through the thrust map, as fuzzysmc run applies it
+            applied = float(vehicle.thrust(allocate(vehicle, d.request)))
         log.add(t, d.z_m, d.w_m, ref[0], d.request, applied, d.z, d.saturated, d.status, d.signals)
         u_prev = applied
         for _ in range(n_sub):
