@@ -248,6 +248,39 @@
 
 #define FSMC_ABI_CTRL_STEP_STRUCTS(X) X(fsmc_sim_ctrl_sig_t) X(fsmc_sim_ctrl_state_t)
 
+/* The incremental estimator (fsmc_sim_est_init/step): its state, which the binding allocates, and
+ * the estimates it returns. */
+#define FSMC_ABI_EST_STEP_FIELDS(X) \
+    X(fsmc_est_t, cfg, fsmc_est_cfg_t) \
+    X(fsmc_est_t, first, int32_t) \
+    X(fsmc_est_t, c1, fsmc_real_t) \
+    X(fsmc_est_t, c0, fsmc_real_t) \
+    X(fsmc_est_t, r, fsmc_real_t) \
+    X(fsmc_est_t, p11_0, fsmc_real_t) \
+    X(fsmc_est_t, p22_0, fsmc_real_t) \
+    X(fsmc_est_t, q, fsmc_real_t[6]) \
+    X(fsmc_est_t, x0, fsmc_real_t) \
+    X(fsmc_est_t, x1, fsmc_real_t) \
+    X(fsmc_est_t, x2, fsmc_real_t) \
+    X(fsmc_est_t, v, fsmc_real_t) \
+    X(fsmc_est_t, a, fsmc_real_t) \
+    X(fsmc_est_t, y_prev, fsmc_real_t) \
+    X(fsmc_est_t, age, fsmc_real_t) \
+    X(fsmc_est_t, p00, fsmc_real_t) \
+    X(fsmc_est_t, p01, fsmc_real_t) \
+    X(fsmc_est_t, p02, fsmc_real_t) \
+    X(fsmc_est_t, p11, fsmc_real_t) \
+    X(fsmc_est_t, p12, fsmc_real_t) \
+    X(fsmc_est_t, p22, fsmc_real_t) \
+    X(fsmc_est_out_t, z_hat, fsmc_real_t) \
+    X(fsmc_est_out_t, w_hat, fsmc_real_t) \
+    X(fsmc_est_out_t, innovation, fsmc_real_t) \
+    X(fsmc_est_out_t, nis, fsmc_real_t) \
+    X(fsmc_est_out_t, x2, fsmc_real_t) \
+    X(fsmc_est_out_t, w_std, fsmc_real_t)
+
+#define FSMC_ABI_EST_STEP_STRUCTS(X) X(fsmc_est_t) X(fsmc_est_out_t)
+
 #define FSMC_ABI_STR_(x) #x
 #define FSMC_ABI_STR(x) FSMC_ABI_STR_(x) /* expands the capacity macros first */
 
@@ -261,7 +294,8 @@
 /* A negative array size (a compile error) for a row whose type is not the field's. */
 #define FSMC_ABI_CHECK(T, f, ty) (char)sizeof(char[FSMC_ABI_SAME_TYPE(T, f, ty) ? 1 : -1]),
 static const char fsmc_abi_checked[] = {FSMC_ABI_FIELDS(FSMC_ABI_CHECK)
-                                              FSMC_ABI_CTRL_STEP_FIELDS(FSMC_ABI_CHECK) 0};
+                                              FSMC_ABI_CTRL_STEP_FIELDS(FSMC_ABI_CHECK)
+                                                  FSMC_ABI_EST_STEP_FIELDS(FSMC_ABI_CHECK) 0};
 
 #define FSMC_ABI_ROW(T, f, ty) \
     {#T, #f, FSMC_ABI_STR(ty), (int64_t)offsetof(T, f), (int64_t)FSMC_ABI_FIELD_SIZE(T, f)},
@@ -269,7 +303,8 @@ static const char fsmc_abi_checked[] = {FSMC_ABI_FIELDS(FSMC_ABI_CHECK)
 
 static const fsmc_abi_field_t fsmc_abi_rows[] = {
     FSMC_ABI_FIELDS(FSMC_ABI_ROW) FSMC_ABI_STRUCTS(FSMC_ABI_SIZE_ROW)
-    FSMC_ABI_CTRL_STEP_FIELDS(FSMC_ABI_ROW) FSMC_ABI_CTRL_STEP_STRUCTS(FSMC_ABI_SIZE_ROW)};
+    FSMC_ABI_CTRL_STEP_FIELDS(FSMC_ABI_ROW) FSMC_ABI_CTRL_STEP_STRUCTS(FSMC_ABI_SIZE_ROW)
+    FSMC_ABI_EST_STEP_FIELDS(FSMC_ABI_ROW) FSMC_ABI_EST_STEP_STRUCTS(FSMC_ABI_SIZE_ROW)};
 
 int64_t fsmc_sim_abi_fields(const fsmc_abi_field_t **rows)
 {

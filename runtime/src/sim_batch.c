@@ -68,10 +68,8 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
         return st;
     }
     if (cfg->est.kind != FSMC_EST_NONE) {
-        fsmc_est_cfg_t e = cfg->est;
-        e.dt = dt;
         c->has_est = 1;
-        return fsmc_est_init(&c->est, &e);
+        return fsmc_sim_est_init(&c->est, cfg, dt); /* the one construction (sim_ctrl.c) */
     }
     return FSMC_OK;
 }

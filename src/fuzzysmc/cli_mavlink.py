@@ -141,8 +141,8 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "--stepper",
         choices=("c", "python"),
         default="c",
-        help="the controller: c, the C runtime through the binding, as simulated (default); "
-        "python, the Python reference controllers",
+        help="the controller and the heave-rate estimator: c, the C runtime through the binding, "
+        "as simulated (default); python, the Python references",
     )
     p.add_argument(
         "--set",
@@ -255,10 +255,23 @@ def _stepper(which: str, scenario: Any, dt: float) -> Any:
         raise CommandError(f"--stepper c: {exc}; use --stepper python") from None
 
 
+def _estimator(which: str, scenario: Any, dt: float) -> Any:
+    """The heave-rate estimator of ``--stepper``: the C runtime's or the Python reference."""
+    from fuzzysmc.mavlink import RateEstimator
+    from fuzzysmc.native import CBackendUnavailable
+
+    try:
+        return RateEstimator(scenario, dt, backend="python" if which == "python" else "c")
+    except CBackendUnavailable as exc:  # the stepper was built: not expected, but say so
+        raise CommandError(f"--stepper c: the C runtime is not available: {exc}") from None
+    except ValueError as exc:
+        raise CommandError(f"estimator: {exc}") from None
+
+
 def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc mavlink``."""
     import fuzzysmc
-    from fuzzysmc.mavlink import BridgeOptions, RateEstimator, run_bridge
+    from fuzzysmc.mavlink import BridgeOptions, run_bridge
     from fuzzysmc.mavlink.records import write_text_atomic
     from fuzzysmc.scenario import parse_override
 
@@ -300,7 +313,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         res = run_bridge(
             opts,
             stepper,
-            RateEstimator(sc, dt),
+            _estimator(args.stepper, sc, dt),
             vehicle,
             sc.reference,
             err,

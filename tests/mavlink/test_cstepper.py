@@ -140,11 +140,15 @@ def test_c_stepper_equals_the_runtime_replay_bit_for_bit(case: str) -> None:
 
 
 def test_c_stepper_steps_fly_the_offline_loop_as_the_python_ones() -> None:
+    """The whole closed loop from depth samples alone (the estimator path), C against Python."""
     sc = designed_scenario()
     vehicle = load_vehicle("bluerov2_heavy")
     logs = [
-        offline_run(stepper, RateEstimator(sc, DT), vehicle, sc.reference, duration=78.0)
-        for stepper in (CStepper.from_scenario(sc, DT), PythonStepper.from_scenario(sc, DT))
+        offline_run(stepper, est, vehicle, sc.reference, duration=78.0, use_vz=False)
+        for stepper, est in (
+            (CStepper.from_scenario(sc, DT), RateEstimator(sc, DT, backend="c")),
+            (PythonStepper.from_scenario(sc, DT), RateEstimator(sc, DT, backend="python")),
+        )
     ]
     c_rows, py_rows = (log.rows for log in logs)
     assert len(c_rows) == len(py_rows)

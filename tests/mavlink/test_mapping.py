@@ -96,10 +96,9 @@ def test_stepper_matches_the_batch_controller() -> None:
 
 def test_offline_loop_reaches_the_step_without_saturating() -> None:
     sc = SCENARIO
-    log = offline_run(
-        PythonStepper.from_scenario(sc, 0.05), RateEstimator(sc, 0.05), VEHICLE, sc.reference,
-        duration=sc.simulation.t_final,
-    )  # fmt: skip
+    stepper = PythonStepper.from_scenario(sc, 0.05)
+    est = RateEstimator(sc, 0.05, backend="python")
+    log = offline_run(stepper, est, VEHICLE, sc.reference, duration=sc.simulation.t_final)
     m = log.metrics(sc.reference, 0.05, sc.controller.phi)
     assert m is not None and m.status == "ok"
     assert m.t_settle < sc.simulation.t_final and m.overshoot_pct < 2.0

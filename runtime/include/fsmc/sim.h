@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define FSMC_SIM_ABI_VERSION 4
+#define FSMC_SIM_ABI_VERSION 5
 
 /* ---------------------------------------------------------------- references */
 
@@ -507,6 +507,31 @@ void fsmc_sim_ctrl_reset(fsmc_sim_ctrl_state_t *state);
 fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, fsmc_real_t t, fsmc_real_t z,
                                  fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
                                  fsmc_real_t zd_ddot, fsmc_sim_ctrl_sig_t *out);
+
+/* ---------------------------------------------------------------- incremental estimator */
+
+/*
+ * The estimator of a batch stepped by its caller (the MAVLink bridge when the vehicle sends no
+ * heave rate), built as fsmc_sim_batch builds it: fsmc_sim_est_init configures *state from
+ * cfg->est with dt replacing cfg->est.dt (fsmc_sim_batch passes the simulation dt; the batch's
+ * own estimator is built by this function), and fsmc_sim_est_step is the batch's per-period call
+ * (fsmc_est_step of fsmc/estimators.h, whose non-finite rules apply): y the latest (held) depth
+ * reading [m], fresh = 1 when y is a new sample, u the saturated command of the previous period
+ * [N] (0 at the first call). n steps after init or reset give, bit for bit, the z_hat, w_hat and
+ * est_* signals a batch with this estimator computes from the same readings and commands. The
+ * state is caller-owned plain data; nothing allocates, nothing is global.
+ */
+
+/* FSMC_OK, FSMC_ERR_NULL, or FSMC_ERR_CONFIG (kind FSMC_EST_NONE or a value fsmc_est_init
+ * rejects; *state is then untouched). */
+fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cfg,
+                                fsmc_real_t dt);
+/* Forget the state (the next step initialises from its reading). */
+void fsmc_sim_est_reset(fsmc_est_t *state);
+/* One control period; returns what fsmc_est_step returns (FSMC_OK, FSMC_ERR_NONFINITE with the
+ * safe output of fsmc/estimators.h, FSMC_ERR_NULL). */
+fsmc_status_t fsmc_sim_est_step(fsmc_est_t *state, fsmc_real_t y, int32_t fresh, fsmc_real_t u,
+                                fsmc_est_out_t *out);
 
 #ifdef __cplusplus
 }

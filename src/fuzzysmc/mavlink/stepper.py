@@ -9,7 +9,8 @@ flies. :class:`PythonStepper` implements it with the project's Python controller
 user-defined controllers or without the C runtime.
 
 :class:`RateEstimator` gives the heave rate from the depth samples with the scenario's estimator
-when the vehicle sends no ``vz``.
+when the vehicle sends no ``vz``: the C runtime's (``fsmc_sim_est_step``, as the C backend's
+simulations step it) by default, or the Python reference.
 """
 
 from __future__ import annotations
@@ -21,10 +22,11 @@ import numpy as np
 
 from fuzzysmc.build import build_controller, build_estimator
 from fuzzysmc.control import Controller
-from fuzzysmc.cstructs import controller_config
+from fuzzysmc.cstructs import controller_config, estimator_config
 from fuzzysmc.estimators import Estimator
 from fuzzysmc.mavlink.mapping import Z_NEUTRAL, thrust_to_z
-from fuzzysmc.native import ControllerState, load_library
+from fuzzysmc.native import ControllerState, EstimatorState, load_library
+from fuzzysmc.plan import run_spec
 from fuzzysmc.reference import RefSample
 from fuzzysmc.scenario import EstimatorSpec, Scenario
 from fuzzysmc.vehicles import Vehicle
@@ -173,33 +175,67 @@ class RateEstimator:
 
     Called once per control period; ``fresh`` says a new depth sample arrived since the last call.
     A scenario without an estimator gets the ``difference`` estimator (``w = Δz / Δt`` between
-    fresh samples).
+    fresh samples). ``backend = "c"`` (the default) steps the C runtime's estimator, built as the C
+    backend's simulations build it (:class:`fuzzysmc.native.EstimatorState` over
+    ``fsmc_sim_est_step``); ``"python"`` the Python reference (:mod:`fuzzysmc.estimators`), which
+    the C one equals to 1e-9 (``tests/parity/test_est_step.py``).
 
     Parameters
     ----------
     scenario
-        Its ``[estimator]``, ``[sensor]`` and controller's nominal model.
+        Its ``[estimator]``, ``[sensor]`` (the filters' ``R`` when ``noise_std`` is ``nan``) and
+        controller's nominal model.
     dt
         Control period (s).
+    backend
+        ``"c"`` or ``"python"``.
+    lib
+        The C library (default: :func:`fuzzysmc.native.load_library`).
+
+    Raises
+    ------
+    fuzzysmc.native.CBackendUnavailable
+        ``backend = "c"`` without a loadable runtime.
     """
 
-    def __init__(self, scenario: Scenario, dt: float) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        dt: float,
+        backend: Literal["c", "python"] = "c",
+        lib: CLib | None = None,
+    ) -> None:
         spec = scenario.estimator
         if spec.kind == "none":
             spec = EstimatorSpec(kind="difference")
         self.kind = spec.kind
-        est = build_estimator(spec, scenario.sensor, scenario.controller.nominal, dt)
-        assert est is not None  # kind != "none"
-        self._est: Estimator = est
+        self.backend = backend
+        self._c: EstimatorState | None = None
+        self._py: Estimator | None = None
+        if backend == "c":
+            cfg = estimator_config(spec, scenario.controller, [run_spec(scenario)])
+            assert cfg is not None  # kind != "none"
+            self._c = EstimatorState(cfg, dt, lib)
+        elif backend == "python":
+            self._py = build_estimator(spec, scenario.sensor, scenario.controller.nominal, dt)
+        else:
+            raise ValueError(f"backend: expected 'c' or 'python', got {backend!r}")
         self.reset()
 
     def reset(self) -> None:
         """Forget the estimator's state (the next call initialises it)."""
-        self._est.reset(1)
+        if self._c is not None:
+            self._c.reset()
+        if self._py is not None:
+            self._py.reset(1)
 
     def update(self, z: float, fresh: bool, u_prev: float) -> tuple[float, float]:
         """``(z_hat, w_hat)`` (m, m/s) for the depth ``z`` (m) and last thrust ``u_prev`` (N)."""
-        z_hat, w_hat, _ = self._est.update(
+        if self._c is not None:
+            out, _ = self._c.step(z, fresh, u_prev)
+            return out["z_hat"], out["w_hat"]
+        assert self._py is not None
+        z_hat, w_hat, _ = self._py.update(
             np.array([float(z)]), np.array([bool(fresh)]), np.array([float(u_prev)])
         )
         return float(z_hat[0]), float(w_hat[0])

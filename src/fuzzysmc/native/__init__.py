@@ -12,7 +12,7 @@ Modules: :mod:`~fuzzysmc.native.names` (the enum naming rule, no library needed)
 check, enum tables), :mod:`~fuzzysmc.native.loader` (finding, building and loading the library),
 :mod:`~fuzzysmc.native.signals` (the signals of each controller and estimator kind),
 :mod:`~fuzzysmc.native.structs` (configuration structs), :mod:`~fuzzysmc.native.batch` (running
-it), :mod:`~fuzzysmc.native.step` (one controller stepped by its caller). The package imports
+it), :mod:`~fuzzysmc.native.step` (one controller or estimator stepped by its caller). The package imports
 nothing else of fuzzysmc, so that the runtime's own tests can load it from the source tree alone.
 """
 
@@ -26,7 +26,7 @@ from .loader import (
     load_library,
 )
 from .names import ENUM_PREFIXES, c_constant, python_name
-from .step import ControllerState
+from .step import ControllerState, EstimatorState
 from .structs import CONTROLLER_KEYS, ControllerConfig, FisLike, fis_struct
 
 __all__ = [
@@ -39,6 +39,7 @@ __all__ = [
     "CLib",
     "ControllerConfig",
     "ControllerState",
+    "EstimatorState",
     "FisLike",
     "Mode",
     "build_library",

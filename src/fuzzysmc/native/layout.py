@@ -39,6 +39,8 @@ BOUNDARY_STRUCTS: tuple[str, ...] = (
     "fsmc_abi_field_t",
     "fsmc_sim_ctrl_sig_t",
     "fsmc_sim_ctrl_state_t",
+    "fsmc_est_t",
+    "fsmc_est_out_t",
 )
 """Structs the binding reads or writes: each must be fully described by the library's table."""
 

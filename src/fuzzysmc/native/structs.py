@@ -19,7 +19,7 @@ import numpy.typing as npt
 
 from .loader import CLib
 
-__all__ = ["ControllerConfig", "FisLike", "code", "fis_struct", "number"]
+__all__ = ["ControllerConfig", "FisLike", "code", "fill_estimator", "fis_struct", "number"]
 
 
 class FisLike(Protocol):
@@ -278,17 +278,20 @@ class ControllerConfig:
         self.cfg: Any = c
 
     def set_estimator(self, est: Mapping[str, object] | None, dt: float) -> None:
-        """Fill the batch's ``fsmc_est_cfg_t``: ``kind`` and the parameters
-        :attr:`CLib.est_params` (absent ones are 0). ``None`` or kind ``"none"``: no estimator."""
-        e = self.cfg.est
-        clib = self.clib
-        if est is None:
-            e.kind = clib.enums["fsmc_est_kind_t"]["none"]
-            return
-        unknown = set(est) - {"kind", *clib.est_params}
-        if unknown:
-            raise ValueError(f"estimator: unknown keys {sorted(unknown)}")
-        e.kind = code(est.get("kind", "none"), clib.enums["fsmc_est_kind_t"], "estimator.kind")
-        e.dt = dt
-        for name in clib.est_params:
-            setattr(e, name, number(est, name, 0.0, what="estimator"))
+        """Fill the batch's ``fsmc_est_cfg_t`` (:func:`fill_estimator`)."""
+        fill_estimator(self.clib, self.cfg.est, est, dt)
+
+
+def fill_estimator(clib: CLib, e: Any, est: Mapping[str, object] | None, dt: float) -> None:
+    """Fill the ``fsmc_est_cfg_t`` ``e``: ``kind``, ``dt`` [s] and the parameters
+    :attr:`CLib.est_params` (absent ones are 0). ``None`` or kind ``"none"``: no estimator."""
+    if est is None:
+        e.kind = clib.enums["fsmc_est_kind_t"]["none"]
+        return
+    unknown = set(est) - {"kind", *clib.est_params}
+    if unknown:
+        raise ValueError(f"estimator: unknown keys {sorted(unknown)}")
+    e.kind = code(est.get("kind", "none"), clib.enums["fsmc_est_kind_t"], "estimator.kind")
+    e.dt = dt
+    for name in clib.est_params:
+        setattr(e, name, number(est, name, 0.0, what="estimator"))
