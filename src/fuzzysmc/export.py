@@ -19,7 +19,9 @@ decimal that reads back to the same binary64 value, so the C controller is bit-f
 Python reference simulates.
 
 The demo reproduces ``fuzzysmc.simulate(scenario, backend="python")``: same contract (RK4 with
-``substeps`` per control period, command held, rate limit and saturation, bias + sinusoid
+``substeps`` per control period, command held, rate limit and saturation, the thruster's dead-band
+and command-to-thrust map (a ``vehicle = NAME`` scenario's: asymmetric limits and dead-band, from
+the vehicle file through the scenario), the general heave model with its surface, bias + sinusoid
 disturbance), and by default the disturbance noise drawn by Python (``noise="data"``: the held
 samples are written into ``main_<name>.c``). With ``noise="off"`` the demo runs without noise and
 matches a Python run of the scenario with ``disturbance.sigma = 0``.
@@ -154,18 +156,19 @@ def _check_exportable(sc: Scenario) -> None:
         demo_only.append(f"estimator.kind = {sc.estimator.kind!r}")
     if demo_only:
         raise ExportError(
-            "export-c's demo closed loop models the paper's plant, actuator and disturbance only; "
+            "export-c's demo closed loop models the heave plant, the actuator and thruster and the "
+            "disturbance only; "
             f"{', '.join(demo_only)} run in simulation (backend='c') but not in the exported demo: "
             "set them to their defaults for the export"
         )
 
 
-# What the exported demo loop (main_<name>.c) simulates: the base plant of Eq. (11), i.e. what the C
-# runtime implements less the realism extensions (the payload drop, the thruster dead-band and map,
-# waves and current).
+# What the exported demo loop (main_<name>.c) simulates: the general heave model, the actuator and
+# the thruster (dead-band and command-to-thrust map: a vehicle's), i.e. what the C runtime
+# implements less the realism extensions of the environment (the payload drop, waves and current).
 _DEMO_SUPPORTED: dict[type, frozenset[str]] = {
     DepthPlant: C_SUPPORTED[DepthPlant] - {"payload_drop"},
-    Actuator: C_SUPPORTED[Actuator] - {"deadband", "thrust_map"},
+    Actuator: C_SUPPORTED[Actuator],
     Disturbance: C_SUPPORTED[Disturbance] - {"waves", "current"},
 }
 

@@ -48,6 +48,31 @@ def _general_plant(p: Any) -> str:
     )
 
 
+def _thruster_block(a: Any) -> str:
+    """The thruster of ``demo_actuator``'s command: dead-band, then the command-to-thrust map.
+
+    From the scenario's ``[actuator]`` (a ``vehicle = NAME`` scenario: the vehicle file's thrust
+    map, asymmetric limits and dead-band, ``fuzzysmc.scenario.vehicle``), applied as the runtime's
+    batch applies them (``fsmc_thrust_deadband``, ``fsmc_thrust_map``).
+    """
+    head = f"static const fsmc_real_t demo_deadband = {c_real(a.deadband)}; /* N, dead-band */\n"
+    table = a.thrust_map
+    if not table:
+        return (
+            head + "static const long demo_n_map = 0L; /* no command-to-thrust map */\n"
+            "static const fsmc_real_t *const demo_map_x = 0;\n"
+            "static const fsmc_real_t *const demo_map_y = 0;\n"
+        )
+    xs = ", ".join(c_real(x) for x, _ in table)
+    ys = ", ".join(c_real(y) for _, y in table)
+    n = len(table)
+    return (
+        head + f"static const long demo_n_map = {n}L; /* breakpoints of the thrust map */\n"
+        f"static const fsmc_real_t demo_map_x[{n}] = {{{xs}}}; /* N, command */\n"
+        f"static const fsmc_real_t demo_map_y[{n}] = {{{ys}}}; /* N, produced thrust */\n"
+    )
+
+
 def _surface_c(p: Any) -> str:
     """The surface clamp after each sub-step (docs/architecture.md, "Surface"), when on."""
     if not p.surface:
@@ -115,9 +140,10 @@ def main_c(sc: Scenario, name: str, is_pid: bool, noise_mode: NoiseMode) -> str:
  * {provenance(sc)}
  *
  * The controller ({name}_config.c, through the vehicle API fsmc/fsmc.h) drives the runtime's host
- * model of the vehicle (fsmc/sim.h: Eq. (11), actuator, disturbance, reference) with the contract
- * of fuzzysmc's simulator: per control period dt, reference and controller at t_k = k dt, rate
- * limit and saturation, then `substeps` RK4 steps with the command held (ZOH).
+ * model of the vehicle (fsmc/sim.h: the heave model, actuator, thruster map, disturbance,
+ * reference) with the contract of fuzzysmc's simulator: per control period dt, reference and
+ * controller at t_k = k dt, rate limit and saturation, the thruster's dead-band and
+ * command-to-thrust map, then `substeps` RK4 steps with the produced thrust held (ZOH).
  * {noise_note}
  *
  *   main_{name} [n_steps]     CSV on stdout: t [s], z [m], w [m/s], u [N, controller command],
@@ -172,7 +198,7 @@ static const fsmc_ref_t demo_ref = {{
 static const fsmc_real_t demo_z0 = {c_real(p.z0)};                   /* m */
 static const fsmc_real_t demo_w0 = {c_real(p.w0)};                   /* m/s */
 static const fsmc_real_t demo_depth_limit = {c_real(p.depth_limit)}; /* m */
-static const long demo_n_steps = {timing.n_steps}L;  /* round(t_final / dt) */
+{_thruster_block(a)}static const long demo_n_steps = {timing.n_steps}L;  /* round(t_final / dt) */
 static const long demo_substeps = {timing.substeps}L; /* RK4 steps per control period */
 static const long demo_hold_steps = {hs}L; /* sub-steps per noise sample */
 static const long demo_n_noise = {noise_n}L;
@@ -200,9 +226,16 @@ int main(int argc, char **argv)
     printf("t,z,w,u,s,lam,gamma,k\\n");
     for (k = 0; k < n; ++k) {{
         const fsmc_real_t t_k = (fsmc_real_t)k * dt;
-        fsmc_real_t z_d, zd_dot, zd_ddot, u_s;
+        fsmc_real_t z_d, zd_dot, zd_ddot, u_s, u_t;
         fsmc_ref_eval(&demo_ref, t_k, &z_d, &zd_dot, &zd_ddot);
 {ctrl_step}        u_s = fsmc_actuator_step(&act, out.u, dt); /* rate limit, saturation */
+        u_t = u_s; /* produced thrust: dead-band, then the map */
+        if (demo_deadband > FSMC_R(0.0)) {{
+            u_t = fsmc_thrust_deadband(u_t, demo_deadband);
+        }}
+        if (demo_n_map > 0) {{
+            u_t = fsmc_thrust_map(u_t, (int64_t)demo_n_map, demo_map_x, demo_map_y);
+        }}
         printf(DEMO_FMT "," DEMO_FMT "," DEMO_FMT "," DEMO_FMT "," DEMO_FMT "," DEMO_FMT
                "," DEMO_FMT "," DEMO_FMT "\\n",
                (double)t_k, (double)x[0], (double)x[1], (double)out.u, (double)out.s,
@@ -211,7 +244,7 @@ int main(int argc, char **argv)
             const long j = k * demo_substeps + i; /* global sub-step index */
             const fsmc_real_t nz = noise ? noise[j / demo_hold_steps] : FSMC_R(0.0);
             fsmc_plant_rk4(&demo_plant, &demo_dist, demo_actuator.tau,
-                           t_k + (fsmc_real_t)i * h, h, u_s, nz, x);{_surface_c(p)}
+                           t_k + (fsmc_real_t)i * h, h, u_t, nz, x);{_surface_c(p)}
         }}
         if (!isfinite(x[0]) || !isfinite(x[1]) || !(FSMC_FABS(x[0]) <= demo_depth_limit)) {{
             fprintf(stderr, "main_{name}: diverged after step %ld\\n", k);

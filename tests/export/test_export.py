@@ -8,14 +8,19 @@ import io
 import json
 import shutil
 import subprocess
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import fuzzysmc
+from fuzzysmc.design import design
 from fuzzysmc.export import ExportError, add_parser, c_identifier_problem, export_c, find_runtime
+from fuzzysmc.export_text import c_real
 from fuzzysmc.result import Result
+from fuzzysmc.scenario.vehicle import thruster_actuator
+from fuzzysmc.vehicles import load_vehicle
 
 CC = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
 RUNTIME = find_runtime()
@@ -472,3 +477,67 @@ def test_export_refuses_simulation_only_extensions(
     assert code == 2
     assert key in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+# ------------------------------------------------------------------ vehicle scenarios
+
+
+def _designed(tmp_path: Path, controller: str, **overrides: object) -> fuzzysmc.Scenario:
+    """``fuzzysmc design bluerov2_heavy --step 5 --controller C`` (``vehicle = "bluerov2_heavy"``)."""
+    path = tmp_path / f"design_{controller}.toml"
+    path.write_text(design("bluerov2_heavy", step=5.0, controller=controller).text)
+    return fuzzysmc.load_scenario(path, overrides={"simulation.t_final": 30.0, **overrides})
+
+
+VEHICLE_CASES: dict[str, tuple[str, dict[str, object]]] = {
+    # the design's descent: its hold sits at the dead-band's edge
+    "descent": ("fsmc_all", {}),
+    # an ascent hard enough to reach the weaker upward limit through the map's end
+    "ascent": (
+        "smc",
+        {
+            "plant.z0": 4.0,
+            "reference.z_start": 4.0,
+            "reference.z_final": 0.5,
+            "controller.k": 250.0,
+        },
+    ),
+}
+
+
+@needs_cc
+@pytest.mark.parametrize("case", sorted(VEHICLE_CASES))
+@pytest.mark.parametrize("noise", ["data", "off"])
+def test_a_vehicle_scenario_exports_with_the_vehicles_thrust_map(
+    case: str, noise: str, tmp_path: Path
+) -> None:
+    """The demo of a ``vehicle = "bluerov2_heavy"`` scenario models the vehicle file's thrusters
+    (asymmetric limits, dead-band: the scenario's thrust map, made from the vehicle file) and its
+    heave model, and matches the Python simulation of the same scenario to 1e-9."""
+    controller, overrides = VEHICLE_CASES[case]
+    sc = _designed(tmp_path, controller, **overrides)
+    vehicle = load_vehicle("bluerov2_heavy")
+    table = thruster_actuator(vehicle)["thrust_map"]
+    assert sc.actuator.thrust_map == tuple(tuple(p) for p in table)  # the one source
+    export_c(sc, tmp_path / "exp", name="rov", noise=noise)  # type: ignore[arg-type]
+    main = (tmp_path / "exp" / "main_rov.c").read_text()
+    lo, hi = vehicle.thrust_limits
+    assert f"demo_map_y[4] = {{{c_real(lo)}, FSMC_R(0.0), FSMC_R(0.0), {c_real(hi)}}}" in main
+    code, got = _run_demo(_compile(tmp_path / "exp", "rov"))
+    ref = sc if noise == "data" else replace(sc, disturbance=replace(sc.disturbance, sigma=0.0))
+    py = fuzzysmc.simulate(ref, backend="python")
+    assert code == 0 and py.status == "ok"
+    _assert_matches(got, py)
+    # the thruster mattered: the dead-band took its share of the command, or the map clamped it
+    # at the weaker upward limit
+    u_s, u_a = py.traces["u_sat"], py.traces["u_applied"]
+    if case == "descent":
+        edge = vehicle.thruster.deadband * hi  # N, the dead-band's edge down
+        assert np.all(u_a[u_s > edge] < u_s[u_s > edge]) and np.any(u_s > edge)
+    else:
+        assert np.any(u_s < lo) and float(np.min(u_a)) == pytest.approx(lo)
+    # and an export that ignored it would not match
+    ideal = fuzzysmc.simulate(
+        replace(ref, actuator=replace(ref.actuator, thrust_map=None)), backend="python"
+    )
+    assert float(np.max(np.abs(ideal.traces["z"] - got["z"]))) > 1e-3
