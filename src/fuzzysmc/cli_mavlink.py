@@ -255,6 +255,20 @@ def _stepper(which: str, scenario: Any, dt: float) -> Any:
         raise CommandError(f"--stepper c: {exc}; use --stepper python") from None
 
 
+def _check_thruster(scenario: Any, vehicle: Any, err: TextIO) -> None:
+    """Warn when the scenario simulates another thruster than ``--vehicle``'s (what flies would
+    then differ from what was simulated)."""
+    from fuzzysmc.scenario.vehicle import thruster_actuator
+
+    table = thruster_actuator(vehicle).get("thrust_map")
+    expected = None if table is None else tuple(tuple(float(x) for x in p) for p in table)
+    if scenario.actuator.thrust_map != expected:
+        err.write(
+            f"warning: {scenario.name} simulates another thruster (actuator.thrust_map) than "
+            f"--vehicle {vehicle.name}'s, which MANUAL_CONTROL z is mapped through\n"
+        )
+
+
 def _estimator(which: str, scenario: Any, dt: float) -> Any:
     """The heave-rate estimator of ``--stepper``: the C runtime's or the Python reference."""
     from fuzzysmc.mavlink import RateEstimator
@@ -292,6 +306,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             f"warning: {sc.name} was designed at {1.0 / sc.simulation.dt:g} Hz, "
             f"flown at --rate {args.rate:g} Hz\n"
         )
+    _check_thruster(sc, vehicle, err)
     stepper = _stepper(args.stepper, sc, dt)
     opts = BridgeOptions(
         connect=args.connect,

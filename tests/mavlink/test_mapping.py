@@ -166,3 +166,18 @@ def test_a_heavy_vehicle_sinks_and_a_buoyant_one_rises_at_zero_thrust() -> None:
     phys = HeavePhysics(buoyant, z0=1.0)
     phys.advance(0.0, 2.0)
     assert phys.z < 1.0
+
+
+def test_a_scenario_of_another_thruster_is_flown_with_a_warning(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    pytest.importorskip("pymavlink")
+    from tests.mavlink.loopback import free_udp_port
+
+    port = free_udp_port()
+    base = ["--connect", f"udpout:127.0.0.1:{port}", "--wait", "0.5", "--speed", "10"]
+    for scenario, warned in ((str(designed_file(tmp_path)), False), ("paper_case1_smc", True)):
+        code = cli.main(["mavlink", scenario, *base, "--stepper", "python"])
+        err = capsys.readouterr().err
+        assert code == 3  # no vehicle on that port
+        assert ("simulates another thruster (actuator.thrust_map)" in err) == warned, err
