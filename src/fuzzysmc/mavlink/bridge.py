@@ -377,7 +377,7 @@ class _Bridge:
             self.out.log.add(
                 t, d.z_m, d.w_m, z_d, d.request, d.thrust, d.z, d.saturated, d.status, d.signals
             )
-            u_prev = d.thrust
+            u_prev = d.commanded
             k += 1
 
 

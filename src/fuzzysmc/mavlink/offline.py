@@ -87,7 +87,7 @@ def offline_run(
         else:  # the continuous command through the thrust map, as fuzzysmc run applies it
             applied = float(vehicle.thrust(allocate(vehicle, d.request)))
         log.add(t, d.z_m, d.w_m, ref[0], d.request, applied, d.z, d.saturated, d.status, d.signals)
-        u_prev = applied
+        u_prev = d.commanded
         for _ in range(n_sub):
             phys.step(applied)
     return log

@@ -252,6 +252,7 @@ class Decision(NamedTuple):
     thrust: float  # N, what z produces
     saturated: bool
     status: str  # "ok" or "controller_nonfinite"
+    commanded: float = 0.0  # N, the request saturated to the vehicle's limits (the next u_prev)
 
 
 def decide(
@@ -282,7 +283,9 @@ def decide(
     fresh
         A new sample arrived since the last period.
     u_prev
-        Thrust (N) of the last period's command (the model-based estimator's input).
+        The last period's saturated command (N, its :attr:`Decision.commanded`; 0 at the first
+        period and after neutral): the model-based estimator's input, as the simulation feeds it
+        the actuator's saturated command.
     use_vz
         Use ``vz`` instead of the estimator.
     """
@@ -294,4 +297,6 @@ def decide(
     if st != "ok":
         return Decision(z_m, w_m, u, sig, Z_NEUTRAL, 0.0, False, "controller_nonfinite")
     cmd = thrust_to_z(vehicle, u)
-    return Decision(z_m, w_m, u, sig, cmd.z, cmd.thrust, cmd.saturated, "ok")
+    lo, hi = vehicle.thrust_limits
+    commanded = min(max(u, lo), hi)
+    return Decision(z_m, w_m, u, sig, cmd.z, cmd.thrust, cmd.saturated, "ok", commanded)
