@@ -77,8 +77,9 @@ def tolerance(
 
     * timing ``τ = 1/telemetry + dt + h + lateness``: a sample is up to a telemetry period old
       when used, a tick's phase against the telemetry adds up to ``dt``, a command acts at the
-      simulator's next step ``h``, the link adds the lateness the bridge measured; a delay ``τ``
-      moves the error by at most ``τ |ė(t)|``;
+      simulator's next step ``h``, the link adds ``lateness``, the worst command delivery delay
+      measured from both logs (``Run.link_lateness``); a delay ``τ`` moves the error by at most
+      ``τ |ė(t)|``;
     * quantisation: the controller holds the *measured* sliding variable ``s = ė + λ e`` at zero
       (to ``φ δu / K`` for the command's half step ``δu``); the true one differs by the rate's
       half resolution (``vz``: 0.005 m/s; the difference estimator: ``2 δz / T_s``) plus

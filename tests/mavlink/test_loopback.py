@@ -38,7 +38,15 @@ from fuzzysmc.vehicles import load_vehicle  # noqa: E402
 
 from .agreement import offline_scenario, tolerance  # noqa: E402
 from .designed import STEP, designed_file, designed_scenario  # noqa: E402
-from .loopback import SPEED, Run, free_udp_port, fuzzysmc_command, loopback, read_csv  # noqa: E402
+from .loopback import (  # noqa: E402
+    SPEED,
+    Run,
+    free_udp_port,
+    fuzzysmc_command,
+    loopback,
+    loopback_unstarved,
+    read_csv,
+)
 
 SCENARIO = designed_scenario()  # fuzzysmc design bluerov2_heavy --step 5, made at test time
 VEHICLE = load_vehicle("bluerov2_heavy")
@@ -58,6 +66,15 @@ def _commands(run: Run, after: float = -math.inf) -> list[tuple[float, int]]:
         for r in run.sim_rows("cmd")
         if float(r["time"]) > after
     ]
+
+
+def _unstarved(
+    tmp: Path, scenario: Path, bridge_args: list[str], sim_args: list[str], sim_duration: float
+) -> Run:
+    return loopback_unstarved(
+        tmp, scenario, bridge_args, sim_args, sim_duration,
+        depth_timeout=DEPTH_TIMEOUT, heartbeat_timeout=HEARTBEAT_TIMEOUT,
+    )  # fmt: skip
 
 
 def _first_cmd(run: Run) -> float:
@@ -80,9 +97,10 @@ def test_closed_loop_reaches_the_step_and_agrees_with_the_offline_simulation(
 ) -> None:
     """The designed scenario over the link against ``fuzzysmc.simulate`` of the same scenario at
     the same control rate (tests/mavlink/agreement.py, docs/mavlink.md: the tolerance)."""
-    run = loopback(
+    run = loopback_unstarved(
         tmp_path, designed, ["--duration", f"{T_FINAL:g}", "--rate-source", rate_source],
-        sim_duration=T_FINAL + 15.0,
+        sim_duration=T_FINAL + 15.0, depth_timeout=DEPTH_TIMEOUT,
+        heartbeat_timeout=HEARTBEAT_TIMEOUT,
     )  # fmt: skip
     assert run.bridge_code == 0, run.bridge_err
     assert "metrics: IAE" in run.bridge_out
@@ -96,16 +114,15 @@ def test_closed_loop_reaches_the_step_and_agrees_with_the_offline_simulation(
     sc = offline_scenario(designed, RATE, TELEMETRY, estimator)
     ref = fuzzysmc.simulate(sc, backend="c")
     rm = fuzzysmc.compute_metrics(ref)
-    tol = tolerance(
-        ref, sc, VEHICLE, TELEMETRY, float(run.summary["max_lateness"]), DEFAULT_STEP, estimator
-    )
+    tol = tolerance(ref, sc, VEHICLE, TELEMETRY, run.link_lateness(), DEFAULT_STEP, estimator)
     assert abs(m["iae"] - rm.iae) <= tol.iae, (m["iae"], rm.iae, tol)
     assert tol.settle[0] <= m["t_settle"] <= tol.settle[1], (m["t_settle"], rm.t_settle, tol)
     # and the depth the bridge used stays inside the envelope around the offline depth
     z = np.array([float(r["depth"]) for r in run.log])
     n = min(z.size, ref.time.size)
     gap = np.abs(z[:n] - ref.traces["z"][:n]) - tol.envelope[:n]
-    assert float(np.max(gap)) <= 0.0, float(np.max(gap))
+    k = int(np.argmax(gap))
+    assert float(gap[k]) <= 0.0, (ref.time[k], z[k], ref.traces["z"][k], tol.envelope[k], tol.tau)
 
 
 def test_the_tolerance_covers_the_links_sampling_and_quantisation_without_the_link(
@@ -132,9 +149,7 @@ def test_the_tolerance_covers_the_links_sampling_and_quantisation_without_the_li
 def test_no_depth_gives_neutral_within_half_a_second_and_control_resumes(
     designed: Path, tmp_path: Path
 ) -> None:
-    run = loopback(
-        tmp_path, designed, ["--duration", "14"], ["--fault", "depth@6+3"], sim_duration=20.0
-    )
+    run = _unstarved(tmp_path, designed, ["--duration", "14"], ["--fault", "depth@6+3"], 20.0)
     assert run.bridge_code == 0, run.bridge_err
     t0 = _first_cmd(run)
     last_sample = max(float(r["time"]) for r in run.sim_rows("tel") if float(r["time"]) < t0 + 6)
@@ -150,9 +165,7 @@ def test_no_depth_gives_neutral_within_half_a_second_and_control_resumes(
 
 
 def test_lost_heartbeat_gives_neutral_within_two_seconds(designed: Path, tmp_path: Path) -> None:
-    run = loopback(
-        tmp_path, designed, ["--duration", "14"], ["--fault", "heartbeat@4.5+4"], sim_duration=20.0
-    )
+    run = _unstarved(tmp_path, designed, ["--duration", "14"], ["--fault", "heartbeat@4.5+4"], 20.0)
     assert run.bridge_code == 0, run.bridge_err
     t0 = _first_cmd(run)
     last_hb = max(float(r["time"]) for r in run.sim_rows("hb") if float(r["time"]) < t0 + 4.5)
@@ -167,7 +180,7 @@ def test_lost_heartbeat_gives_neutral_within_two_seconds(designed: Path, tmp_pat
 
 
 def test_max_depth_gives_neutral_and_a_failsafe_exit(designed: Path, tmp_path: Path) -> None:
-    run = loopback(tmp_path, designed, ["--duration", "30", "--max-depth", "2"], sim_duration=40.0)
+    run = _unstarved(tmp_path, designed, ["--duration", "30", "--max-depth", "2"], [], 40.0)
     assert run.bridge_code == 3, run.bridge_err
     assert "max depth 2 m exceeded" in run.summary["reason"]
     assert "exit 3" in run.bridge_out
@@ -196,13 +209,10 @@ def test_signals_send_neutral_three_times_then_exit(
 def test_foreign_and_garbage_messages_are_ignored_and_counted(
     designed: Path, tmp_path: Path
 ) -> None:
-    run = loopback(
-        tmp_path,
-        designed,
-        ["--duration", "10", "--max-depth", "20"],
-        ["--fault", "foreign@1"],
-        15.0,
-    )
+    run = loopback_unstarved(
+        tmp_path, designed, ["--duration", "10", "--max-depth", "20"], ["--fault", "foreign@1"],
+        15.0, depth_timeout=DEPTH_TIMEOUT, heartbeat_timeout=HEARTBEAT_TIMEOUT,
+    )  # fmt: skip
     assert run.bridge_code == 0, run.bridge_err  # the 100 m depths of others never tripped it
     c = run.summary["counters"]
     assert c["foreign"] > 20 and c["bad_data"] > 0
@@ -215,13 +225,10 @@ def test_foreign_and_garbage_messages_are_ignored_and_counted(
 
 
 def test_nonfinite_depth_stops_with_neutral(designed: Path, tmp_path: Path) -> None:
-    run = loopback(
-        tmp_path,
-        designed,
-        ["--duration", "10", "--depth-source", "vfr_hud"],
-        ["--fault", "nan@3"],
+    run = _unstarved(
+        tmp_path, designed, ["--duration", "10", "--depth-source", "vfr_hud"], ["--fault", "nan@3"],
         15.0,
-    )
+    )  # fmt: skip
     assert run.bridge_code == 3, run.bridge_err
     assert "non-finite depth" in run.summary["reason"]
     assert [z for _, z in _commands(run)][-NEUTRAL_REPEATS:] == [500] * NEUTRAL_REPEATS
@@ -247,7 +254,7 @@ def test_controller_nonfinite_status_gives_neutral(designed: Path, tmp_path: Pat
     Also asks for MANUAL mode and arming (the simulator ignores both): they must not fail.
     """
     args = ["--duration", "3", "--depth-source", "vfr_hud", "--rate-source", "vz"]
-    run = loopback(tmp_path, designed, [*args, "--set-mode", "MANUAL", "--arm"], sim_duration=15.0)
+    run = _unstarved(tmp_path, designed, [*args, "--set-mode", "MANUAL", "--arm"], [], 15.0)
     assert run.bridge_code == 0, run.bridge_err
     events = [text for _, text in run.summary["events"]]
     assert "mode MANUAL requested" in events and "arming requested" in events
@@ -259,7 +266,7 @@ def test_controller_nonfinite_status_gives_neutral(designed: Path, tmp_path: Pat
 def test_a_live_target_drives_an_ascent_through_the_upward_thrust_map(
     designed: Path, tmp_path: Path
 ) -> None:
-    run = loopback(tmp_path, designed, ["--duration", "40", "--target", "1"], ["--z0", "4"], 50.0)
+    run = _unstarved(tmp_path, designed, ["--duration", "40", "--target", "1"], ["--z0", "4"], 50.0)
     assert run.bridge_code == 0, run.bridge_err
     assert float(run.log[0]["z_d"]) == 1.0 and float(run.log[0]["depth"]) > 3.5
     assert abs(float(run.log[-1]["depth"]) - 1.0) < 0.02 * 3.0  # the 2 % band of the 3 m step
