@@ -307,6 +307,51 @@ static void test_closed_form(void)
     TU_CHECK(o.v != o.v && o.integral != o.integral, "no baseline signals for the SMC");
 }
 
+/* The incremental estimator: the batch's construction (dt replaces cfg->est.dt), then the same
+ * steps as fsmc_est_step on a directly built estimator, bit for bit; the refusals. */
+static void test_estimator(void)
+{
+    fsmc_sim_ctrl_cfg_t cfg = make_cfg(FSMC_CTRL_SMC, 0);
+    fsmc_est_t inc, direct, before;
+    fsmc_est_cfg_t e;
+    fsmc_est_out_t a, b;
+    int i, same = 1;
+    const fsmc_real_t dt = FSMC_R(0.05);
+    memset(&cfg.est, 0, sizeof cfg.est);
+    cfg.est.kind = FSMC_EST_KALMAN;
+    cfg.est.dt = FSMC_R(123.0); /* replaced by dt */
+    cfg.est.jerk_psd = FSMC_R(0.2);
+    cfg.est.noise_std = FSMC_R(0.01);
+    cfg.est.init_std_w = FSMC_R(0.5);
+    cfg.est.init_std_x2 = FSMC_R(0.5);
+    TU_CHECK(fsmc_sim_est_init(&inc, &cfg, dt) == FSMC_OK, "est init");
+    e = cfg.est;
+    e.dt = dt;
+    TU_CHECK(fsmc_est_init(&direct, &e) == FSMC_OK, "direct est init");
+    for (i = 0; i < N; ++i) {
+        const fsmc_real_t y = g_in[i][1];
+        const int32_t fresh = (i % 2 == 0) ? 1 : 0;
+        const fsmc_real_t u = FSMC_R(3.0) * (fsmc_real_t)(i % 7);
+        const fsmc_status_t s1 = fsmc_sim_est_step(&inc, y, fresh, u, &a);
+        const fsmc_status_t s2 = fsmc_est_step(&direct, y, fresh, u, &b);
+        same = same && s1 == s2 && same_real(a.z_hat, b.z_hat) && same_real(a.w_hat, b.w_hat) &&
+               same_real(a.innovation, b.innovation) && same_real(a.x2, b.x2);
+    }
+    TU_CHECK(same, "fsmc_sim_est_step == fsmc_est_step bit for bit");
+    fsmc_sim_est_reset(&inc);
+    TU_CHECK(inc.first == 1, "reset: the next step initialises");
+    before = inc;
+    cfg.est.kind = FSMC_EST_NONE;
+    TU_CHECK(fsmc_sim_est_init(&inc, &cfg, dt) == FSMC_ERR_CONFIG, "kind none refused");
+    cfg.est.kind = FSMC_EST_KALMAN;
+    TU_CHECK(fsmc_sim_est_init(&inc, &cfg, FSMC_R(0.0)) == FSMC_ERR_CONFIG, "dt = 0 refused");
+    TU_CHECK(memcmp(&inc, &before, sizeof inc) == 0, "a refused init leaves the state");
+    TU_CHECK(fsmc_sim_est_init(0, &cfg, dt) == FSMC_ERR_NULL, "NULL state");
+    TU_CHECK(fsmc_sim_est_init(&inc, 0, dt) == FSMC_ERR_NULL, "NULL cfg");
+    TU_CHECK(fsmc_sim_est_step(&inc, 0, 1, 0, 0) == FSMC_ERR_NULL, "NULL out");
+    fsmc_sim_est_reset(0); /* no crash */
+}
+
 int main(void)
 {
     int kind;
@@ -322,5 +367,6 @@ int main(void)
     test_independent_states();
     test_errors();
     test_closed_form();
+    test_estimator();
     return tu_summary("ctrl_step");
 }
