@@ -36,10 +36,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "(no depth > 0.5 s, no heartbeat > 2 s, --max-depth, non-finite values, Ctrl-C/SIGTERM "
         "-> neutral). Never arms nor changes mode unless asked. Contract: docs/mavlink.md.",
         epilog="examples:\n"
+        "  fuzzysmc design bluerov2_heavy --step 5 --out rov5.toml\n"
         "  fuzzysmc mavlink-sim bluerov2_heavy --listen udpin:127.0.0.1:14660 &\n"
-        "  fuzzysmc mavlink bluerov2_heavy_depth5 --connect udpout:127.0.0.1:14660 "
-        "--duration 60\n"
-        "  fuzzysmc mavlink bluerov2_heavy_depth5 --connect udpin:0.0.0.0:14550 --target 2 "
+        "  fuzzysmc mavlink rov5.toml --connect udpout:127.0.0.1:14660 --duration 60\n"
+        "  fuzzysmc mavlink rov5.toml --connect udpin:0.0.0.0:14550 --target 2 "
         "--max-depth 4 --log dive.csv\n"
         "exit codes: 0 done, 2 usage, 3 failsafe stop, 130 SIGINT, 143 SIGTERM\n",
         formatter_class=_formatter,
@@ -141,8 +141,8 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "--stepper",
         choices=("c", "python"),
         default="c",
-        help="the controller: c, the C runtime through the binding, as simulated (default); "
-        "python, the Python reference controllers",
+        help="the controller and the heave-rate estimator: c, the C runtime through the binding, "
+        "as simulated (default); python, the Python references",
     )
     p.add_argument(
         "--set",
@@ -255,10 +255,37 @@ def _stepper(which: str, scenario: Any, dt: float) -> Any:
         raise CommandError(f"--stepper c: {exc}; use --stepper python") from None
 
 
+def _check_thruster(scenario: Any, vehicle: Any, err: TextIO) -> None:
+    """Warn when the scenario simulates another thruster than ``--vehicle``'s (what flies would
+    then differ from what was simulated)."""
+    from fuzzysmc.scenario.vehicle import thruster_actuator
+
+    table = thruster_actuator(vehicle).get("thrust_map")
+    expected = None if table is None else tuple(tuple(float(x) for x in p) for p in table)
+    if scenario.actuator.thrust_map != expected:
+        err.write(
+            f"warning: {scenario.name} simulates another thruster (actuator.thrust_map) than "
+            f"--vehicle {vehicle.name}'s, which MANUAL_CONTROL z is mapped through\n"
+        )
+
+
+def _estimator(which: str, scenario: Any, dt: float) -> Any:
+    """The heave-rate estimator of ``--stepper``: the C runtime's or the Python reference."""
+    from fuzzysmc.mavlink import RateEstimator
+    from fuzzysmc.native import CBackendUnavailable
+
+    try:
+        return RateEstimator(scenario, dt, backend="python" if which == "python" else "c")
+    except CBackendUnavailable as exc:  # the stepper was built: not expected, but say so
+        raise CommandError(f"--stepper c: the C runtime is not available: {exc}") from None
+    except ValueError as exc:
+        raise CommandError(f"estimator: {exc}") from None
+
+
 def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc mavlink``."""
     import fuzzysmc
-    from fuzzysmc.mavlink import BridgeOptions, RateEstimator, run_bridge
+    from fuzzysmc.mavlink import BridgeOptions, run_bridge
     from fuzzysmc.mavlink.records import write_text_atomic
     from fuzzysmc.scenario import parse_override
 
@@ -279,6 +306,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             f"warning: {sc.name} was designed at {1.0 / sc.simulation.dt:g} Hz, "
             f"flown at --rate {args.rate:g} Hz\n"
         )
+    _check_thruster(sc, vehicle, err)
     stepper = _stepper(args.stepper, sc, dt)
     opts = BridgeOptions(
         connect=args.connect,
@@ -300,7 +328,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         res = run_bridge(
             opts,
             stepper,
-            RateEstimator(sc, dt),
+            _estimator(args.stepper, sc, dt),
             vehicle,
             sc.reference,
             err,
