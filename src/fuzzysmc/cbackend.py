@@ -31,20 +31,24 @@ from fuzzysmc.cstructs import (
     unsupported,
 )
 from fuzzysmc.metrics import Metrics
-from fuzzysmc.native import Batch, CBackendUnavailable, CLib, Mode, load_library
+from fuzzysmc.native import Batch, CBackendUnavailable, CLib, ControllerConfig, Mode, load_library
 from fuzzysmc.result import Result
 from fuzzysmc.scenario import ControllerSpec, EstimatorSpec
 from fuzzysmc.simulate import ESTIMATION_TRACE_NAMES, RunSpec, Timing
 
 __all__ = [
     "CBackendUnavailable",
+    "PreparedController",
     "PreparedRuns",
+    "RunArrays",
     "available",
     "controller_config",
     "estimator_config",
     "non_default",
     "prepare",
+    "prepare_controller",
     "require",
+    "run_arrays",
     "runs_array",
     "simulate_metrics",
     "simulate_runs",
@@ -161,9 +165,9 @@ class PreparedRuns:
         n = threads if threads is not None else threads_for(len(self.runs))
         return self.batch.run(mode, signals=self.signals, n_threads=n)
 
-    def results(self) -> list[Result]:
+    def results(self, threads: int | None = None) -> list[Result]:
         """Full traces of every run, as the python backend returns them."""
-        return to_results(self, self.run("full"))
+        return to_results(self, self.run("full", threads))
 
     def metrics(self, threads: int | None = None) -> list[Metrics]:
         """Metrics of every run (accumulated online in C, no traces stored)."""
@@ -207,31 +211,102 @@ def _run_output(
     return _RunOutput(tuple(traces), tuple(signals), meta, fixed)
 
 
+@dataclasses.dataclass(frozen=True)
+class RunArrays:
+    """Runs converted once to the runtime's records with their held noise and realism arrays: the
+    part of a batch that does not depend on the controller (:func:`run_arrays`), reusable by any
+    number of :func:`prepare` calls with other controllers of the same kind and estimator."""
+
+    runs: tuple[RunSpec, ...]
+    timing: Timing
+    with_estimator: bool
+    records: Any  # structured array of CLib.run_dtype
+    noise: tuple[np.ndarray, ...]
+    realism: tuple[dict[str, np.ndarray], ...]
+
+
+def run_arrays(
+    spec: ControllerSpec,
+    runs: Sequence[RunSpec],
+    timing: Timing,
+    estimator: EstimatorSpec | None = None,
+) -> RunArrays:
+    """Check that the runtime implements these runs with a controller of ``spec``'s kind and
+    ``estimator``, and convert them (the noise is drawn here, from each run's seed)."""
+    clib = _check(spec, runs, estimator)
+    with_est = estimator is not None and estimator.kind != "none"
+    arr, noise, realism = runs_array(clib, runs, timing, with_est)
+    return RunArrays(tuple(runs), timing, with_est, arr, tuple(noise), tuple(realism))
+
+
+@dataclasses.dataclass(frozen=True)
+class PreparedController:
+    """A controller and its estimator converted once to the runtime's structs (the FIS of the
+    tuners built), for batches of runs whose estimator resolves like ``runs[0]``'s
+    (:func:`prepare_controller`)."""
+
+    spec: ControllerSpec
+    estimator: EstimatorSpec | None
+    config: ControllerConfig
+    c_kind: str  # the runtime's controller kind ("smc" for a fuzzy-tuned SMC)
+
+
+def prepare_controller(
+    spec: ControllerSpec,
+    timing: Timing,
+    estimator: EstimatorSpec | None = None,
+    runs: Sequence[RunSpec] = (),
+) -> PreparedController:
+    """Check that the runtime implements ``spec`` and ``estimator`` and build their structs; the
+    estimator's ``noise_std = nan`` follows ``runs[0]``'s sensor (:func:`estimator_config`)."""
+    clib = _check(spec, [], estimator)
+    cfg = controller_config(spec, timing.dt)
+    config = ControllerConfig(clib, cfg, timing.dt)
+    config.set_estimator(estimator_config(estimator, spec, runs), timing.dt)
+    return PreparedController(spec, estimator, config, str(cfg["kind"]))
+
+
 def prepare(
     spec: ControllerSpec,
     runs: Sequence[RunSpec],
     timing: Timing,
     estimator: EstimatorSpec | None = None,
+    *,
+    arrays: RunArrays | None = None,
+    controller: PreparedController | None = None,
 ) -> PreparedRuns:
     """Check that the runtime implements these runs and convert them to its structs (the FIS of
-    the tuners are built here, once)."""
-    clib = _check(spec, runs, estimator)
-    est = estimator_config(estimator, spec, runs)
-    arr, noise, realism = runs_array(clib, runs, timing, est is not None)
-    cfg = controller_config(spec, timing.dt)
+    the tuners are built here, once).
+
+    ``arrays`` (of these ``runs`` and ``timing``, from :func:`run_arrays`) and ``controller`` (of
+    ``spec`` and ``estimator``, from :func:`prepare_controller`) reuse conversions already made
+    and checked; the batch is the same as without them.
+    """
+    if arrays is not None and (arrays.runs != tuple(runs) or arrays.timing != timing):
+        raise ValueError("arrays: converted from other runs or another time grid")
+    if controller is not None and (controller.spec != spec or controller.estimator != estimator):
+        raise ValueError("controller: prepared for another controller or estimator")
+    reuse = arrays is not None and controller is not None  # both already checked
+    clib = controller.config.clib if reuse and controller else _check(spec, runs, estimator)
+    if controller is None:
+        controller = prepare_controller(spec, timing, estimator, runs)
+    if arrays is None:
+        est_on = estimator is not None and estimator.kind != "none"
+        arr, noise, realism = runs_array(clib, runs, timing, est_on)
+    else:
+        arr, noise, realism = arrays.records, list(arrays.noise), list(arrays.realism)
     batch = Batch(
-        cfg,
+        controller.config,
         arr,
         noise,
         timing.n_steps,
         timing.dt,
         timing.substeps,
         lib=clib,
-        estimator=est,
         realism=realism,
     )
     est_kind = estimator.kind if estimator is not None else "none"
-    c_kind = str(cfg["kind"])
+    c_kind = controller.c_kind
     outputs = tuple(_run_output(clib, spec, c_kind, r, est_kind, len(runs)) for r in runs)
     wanted = [c for o in outputs for _, c in (*o.traces, *o.signals)]
     if not outputs:

@@ -82,6 +82,27 @@ def test_same_seed_same_history_and_worker_independence(tmp_path: Path) -> None:
         assert np.array_equal(a.metrics, other.metrics, equal_nan=True)  # type: ignore[attr-defined]
 
 
+@pytest.mark.parametrize(
+    "name", ["suite_paper_case1", "suite_realistic_thrust", "suite_sensor_10hz", "montecarlo_paper"]
+)
+def test_batched_evaluation_is_bit_identical_to_the_monte_carlo_evaluator(name: str) -> None:
+    """The tuner's own C batching (runs converted once, candidates on threads) against the Monte
+    Carlo evaluator it replaces (metrics-only runs, traced thrust-limited runs, estimators)."""
+    from fuzzysmc.tune.problem import COLUMNS, evaluate_candidates, reference_metrics
+
+    sc = fuzzysmc.load_scenario(name).with_overrides({"simulation.t_final": 4.0})
+    rng = np.random.default_rng(7)
+    for kind in ("smc", "fsmc", "pid", "super_twisting", "integral_smc", "cascaded"):
+        p = make_problem(sc, kind, samples=3, validation=2, seed=11)
+        units = [p.start_unit(), *(list(rng.uniform(0.0, 1.0, p.dim)) for _ in range(2))]
+        for runs in (list(p.train_runs()), list(p.validation_runs())):
+            ref = reference_metrics(p, units, runs, threads=1)
+            assert np.isfinite(ref[:, :, COLUMNS.index("iae")]).all(), (name, kind)
+            for threads in (1, 2, 3):
+                got = evaluate_candidates(p, units, runs, threads=threads)
+                assert got.tobytes() == ref.tobytes(), (name, kind, threads)
+
+
 def test_resume_is_identical_to_an_uninterrupted_run(tmp_path: Path) -> None:
     full = _small(tmp_path, "full", 20)
     _small(tmp_path, "part", 9)  # stopped after 9 evaluations (mid-generation)

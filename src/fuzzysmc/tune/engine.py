@@ -114,8 +114,10 @@ class _Evaluator:
             self.client, self.cluster, self.engine = open_cluster(workers, scheduler)
             self.own = True
         self.n_workers = 0
+        self.shared: Any = None  # the problem, sent once to every worker
         if self.client is not None:
             self.n_workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+            self.shared = self.client.scatter(problem, broadcast=True, hash=False)
 
     def __call__(self, units: Sequence[Sequence[float]]) -> NDArray[np.float64]:
         runs = list(self.problem.train_runs())
@@ -124,7 +126,7 @@ class _Evaluator:
         size = max(1, math.ceil(len(units) / (2 * self.n_workers)))
         futs = [
             self.client.submit(
-                evaluate_candidates, self.problem, list(units[i : i + size]), runs, 1, pure=False
+                evaluate_candidates, self.shared, list(units[i : i + size]), runs, 1, pure=False
             )
             for i in range(0, len(units), size)
         ]
@@ -132,6 +134,7 @@ class _Evaluator:
         return np.concatenate(parts, axis=0)
 
     def close(self) -> None:
+        self.shared = None
         if not self.own:
             return
         if self.client is not None:

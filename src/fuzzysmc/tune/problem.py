@@ -14,15 +14,23 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzysmc import cbackend
+from fuzzysmc.cstructs import unsupported
+from fuzzysmc.metrics import compute_metrics
 from fuzzysmc.montecarlo.evaluate import simulate_metrics
 from fuzzysmc.montecarlo.sampling import Study
-from fuzzysmc.scenario import ControllerSpec, Scenario, scenario_to_dict
+from fuzzysmc.plan import batch_key, c_supports
+from fuzzysmc.runspec import RunSpec, Timing
+from fuzzysmc.scenario import ControllerSpec, EstimatorSpec, Scenario, scenario_to_dict
 from fuzzysmc.scenario.tune import OBJECTIVE_METRICS, Constraint, Objective
 from fuzzysmc.scenario.tunespace import Param, apply_values, current_values
 
@@ -31,6 +39,7 @@ __all__ = [
     "FORMAT_VERSION",
     "TuneProblem",
     "evaluate_candidates",
+    "reference_metrics",
     "score",
 ]
 
@@ -121,11 +130,68 @@ def evaluate_candidates(
 ) -> NDArray[np.float64]:
     """Per-run metrics of each candidate on the runs ``runs``.
 
+    On the C runtime the runs are converted once per process (:func:`_run_set`) and each candidate
+    only builds its controller struct; ``threads`` threads run chunks of (candidate, runs) in
+    single-threaded C batches (the GIL is released while C runs, so one thread's Python overlaps
+    the other's C). The numbers are those of :func:`reference_metrics` (the Monte Carlo evaluator's
+    choice of metrics-only or traced runs, run by run), bit for bit, for any ``threads``.
+
     Returns
     -------
     numpy.ndarray
         Shape ``(len(units), len(runs), len(COLUMNS))``; NaN where a metric does not exist.
     """
+    out = np.full((len(units), len(runs), len(COLUMNS)), math.nan)
+    if not units or not runs:
+        return out
+    rs = _run_set(problem, tuple(runs), max(1, threads))
+    ctrls = [problem.controller(u) for u in units]
+    fast = [] if rs is None else [c for c, k in enumerate(ctrls) if rs.supports(k)]
+    slow = [c for c in range(len(units)) if c not in set(fast)]
+    if slow:  # the python backend, or features the C runtime lacks: the Monte Carlo evaluator
+        out[slow] = reference_metrics(problem, [units[c] for c in slow], runs, threads)
+    if rs is None or not fast:
+        return out
+    chunks = [(g, k) for g, grp in enumerate(rs.groups) for k in range(len(grp.chunks))]
+    tasks = [(c, g, k) for g, k in chunks for c in fast]  # every candidate's first chunk first
+    prepared: dict[tuple[int, int], cbackend.PreparedController] = {}
+    locks = {(c, g): threading.Lock() for c in fast for g in range(len(rs.groups))}
+
+    def run(task: tuple[int, int, int]) -> None:
+        c, g, k = task
+        grp = rs.groups[g]
+        with locks[(c, g)]:  # the first chunk of a candidate builds its structs, once
+            pc = prepared.get((c, g))
+            if pc is None:
+                pc = cbackend.prepare_controller(ctrls[c], rs.timing, rs.estimator, grp.runs)
+                prepared[(c, g)] = pc
+        idx, arrays = grp.chunks[k]
+        batch = cbackend.prepare(
+            ctrls[c], arrays.runs, rs.timing, rs.estimator, arrays=arrays, controller=pc
+        )
+        if grp.traced:
+            rows = [compute_metrics(r) for r in batch.results(threads=1)]
+        else:
+            rows = batch.metrics(threads=1)
+        for j, m in zip(idx, rows, strict=True):
+            out[c, j, :-1] = [getattr(m, name) for name in OBJECTIVE_METRICS]
+            out[c, j, -1] = 1.0 if m.status == "diverged" else 0.0
+
+    if threads <= 1:
+        for t in tasks:
+            run(t)
+    else:
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            list(pool.map(run, tasks))
+    return out
+
+
+def reference_metrics(
+    problem: TuneProblem, units: Sequence[Sequence[float]], runs: Sequence[int], threads: int = 1
+) -> NDArray[np.float64]:
+    """:func:`evaluate_candidates` through the Monte Carlo evaluator
+    (:func:`fuzzysmc.montecarlo.evaluate.simulate_metrics`): one per-run scenario per candidate
+    and run, checked and converted each time. The fallback, and the oracle of the fast path."""
     study = problem.study
     sampled = [study.sample(r) for r in runs]
     out = np.full((len(units), len(runs), len(COLUMNS)), math.nan)
@@ -138,6 +204,89 @@ def evaluate_candidates(
             out[c, j, :-1] = [getattr(m, name) for name in OBJECTIVE_METRICS]
             out[c, j, -1] = 1.0 if m.status == "diverged" else 0.0
     return out
+
+
+@dataclass(frozen=True, slots=True)
+class _Group:
+    """Runs that share a batch: metrics-only (no thrust limit) or traced, one resolved estimator."""
+
+    traced: bool  # a finite thrust limit: full traces reduced by compute_metrics, as in Monte Carlo
+    runs: tuple[RunSpec, ...]
+    chunks: tuple[tuple[tuple[int, ...], cbackend.RunArrays], ...]  # (positions, converted runs)
+
+
+@dataclass(frozen=True, slots=True)
+class _RunSet:
+    """A problem's runs converted once for the C runtime (what no candidate changes)."""
+
+    kind: str
+    timing: Timing
+    estimator: EstimatorSpec
+    groups: tuple[_Group, ...]
+
+    def supports(self, ctrl: ControllerSpec) -> bool:
+        """Whether the runtime implements this controller with the set's estimator (the runs
+        were checked when converted)."""
+        return ctrl.kind == self.kind and not unsupported(ctrl, [], self.estimator)
+
+
+_RUN_SETS: OrderedDict[tuple[str, tuple[int, ...], int], _RunSet | None] = OrderedDict()
+_RUN_SETS_LOCK = threading.Lock()
+_RUN_SET_SLOTS = 8
+
+
+def _run_set(problem: TuneProblem, runs: tuple[int, ...], chunks: int) -> _RunSet | None:
+    """The runs ``runs`` of ``problem`` for the C runtime, each group in ``chunks`` chunks, cached
+    per process (a Dask worker converts them once, not once per task); ``None`` when they do not
+    all run on it (the python backend, or a feature it lacks: :func:`reference_metrics` then)."""
+    key = (problem.fingerprint(), runs, chunks)
+    with _RUN_SETS_LOCK:
+        if key in _RUN_SETS:
+            _RUN_SETS.move_to_end(key)
+            return _RUN_SETS[key]
+    rs = _build_run_set(problem, runs, chunks)
+    with _RUN_SETS_LOCK:
+        _RUN_SETS[key] = rs
+        while len(_RUN_SETS) > _RUN_SET_SLOTS:
+            _RUN_SETS.popitem(last=False)
+    return rs
+
+
+def _build_run_set(problem: TuneProblem, runs: tuple[int, ...], chunks: int) -> _RunSet | None:
+    study = problem.study
+    if study.backend != "c" or not cbackend.available():
+        return None
+    start = problem.start
+    scenarios = [study.sample(r).apply(study.base, start, problem.kind) for r in runs]
+    if not all(c_supports(sc) for sc in scenarios):
+        return None
+    keys: dict[tuple[bool, tuple[object, ...]], list[int]] = {}
+    for j, sc in enumerate(scenarios):  # as the Monte Carlo evaluator groups them
+        keys.setdefault((not math.isinf(sc.actuator.thrust_max), batch_key(sc)), []).append(j)
+    first = scenarios[0]
+    timing, estimator = first.simulation.timing, first.estimator
+    groups = []
+    for (traced, _), idx in keys.items():
+        specs = [_spec(scenarios[j]) for j in idx]
+        n = min(chunks, len(idx))
+        bounds = [len(idx) * i // n for i in range(n + 1)]
+        parts = []
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+            arrays = cbackend.run_arrays(start, specs[a:b], timing, estimator)
+            parts.append((tuple(idx[a:b]), arrays))
+        groups.append(_Group(traced, tuple(specs), tuple(parts)))
+    return _RunSet(problem.kind, timing, estimator, tuple(groups))
+
+
+def _spec(sc: Scenario) -> RunSpec:
+    return RunSpec(
+        plant=sc.plant,
+        actuator=sc.actuator,
+        disturbance=sc.disturbance,
+        reference=sc.reference,
+        seed=sc.seed,
+        sensor=sc.sensor,
+    )
 
 
 def _per_run(problem: TuneProblem, obj: Objective, m: NDArray[np.float64]) -> NDArray[np.float64]:
