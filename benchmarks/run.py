@@ -8,8 +8,9 @@
 
 Parts (docs/benchmarks.md): (a) FIS evaluation, (b) one 10^5-step closed loop, (c) batch
 throughput, (d) embedded cost of a controller step, (e) the compiled plan (fixed cost per
-``simulate`` call, the paper's 60 s run against a hand-written C loop), and the wall time of
-``fuzzysmc reproduce`` (full run only). Optional baselines (scikit-fuzzy, simpful, pyfuzzylite,
+``simulate`` call, the paper's 60 s run against a hand-written C loop), (f) tuning throughput
+and the projected ``tune-suite`` time (``bench_tune.py --full`` measures it), and the wall time
+of ``fuzzysmc reproduce`` (full run only). Optional baselines (scikit-fuzzy, simpful, pyfuzzylite,
 opensmc, python-control) are measured when installed and listed as missing otherwise. Every
 ratio compares numbers taken in this run, on this machine; the header records the machine and
 its load.
@@ -172,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes (< 60 s), for CI")
     ap.add_argument(
-        "--only", default="a,b,c,d,e", help="comma-separated parts (default: a,b,c,d,e)"
+        "--only", default="a,b,c,d,e,f", help="comma-separated parts (default: a,b,c,d,e,f)"
     )
     ap.add_argument(
         "--out",
@@ -195,6 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     import bench_fis
     import bench_loop
     import bench_plan
+    import bench_tune
 
     parts = {
         "a": bench_fis,
@@ -202,11 +204,12 @@ def main(argv: list[str] | None = None) -> int:
         "c": bench_batch,
         "d": bench_embedded,
         "e": bench_plan,
+        "f": bench_tune,
     }
     chosen = [p.strip() for p in args.only.split(",") if p.strip()]
     bad = [p for p in chosen if p not in parts]
     if bad:
-        print(f"error: unknown parts {bad} (choose from a, b, c, d, e)", file=sys.stderr)
+        print(f"error: unknown parts {bad} (choose from a, b, c, d, e, f)", file=sys.stderr)
         return 2
     out = _header(args.quick)
     print("\n".join(out), flush=True)

@@ -20,7 +20,7 @@ def test_quick_benchmarks_run_every_part(tmp_path: Path) -> None:
     )
     assert proc.returncode == 0, proc.stderr[-2000:]
     report = out.read_text(encoding="utf-8")
-    for part in ("(a)", "(b)", "(c)", "(d)", "(e)"):
+    for part in ("(a)", "(b)", "(c)", "(d)", "(e)", "(f)"):
         assert f"### {part}" in report, part
         # a part that raised is reported as "### (x) failed"; optional peers may be absent
         assert f"### {part} failed" not in report, report[report.find(f"### {part}") :][:600]

@@ -161,7 +161,8 @@ _LOADED: dict[str, CLib] = {}
 
 def find_library() -> Path | None:
     """Path of the shared library: ``$FUZZYSMC_CLIB``, ``fuzzysmc/``, ``fuzzysmc/_lib/``, or
-    the installed distribution's files (an editable install keeps it in site-packages)."""
+    the installed distribution's files (an editable install keeps it in site-packages; that list
+    is searched once per process)."""
     env = os.environ.get("FUZZYSMC_CLIB")
     if env:
         return Path(env)
@@ -171,6 +172,15 @@ def find_library() -> Path | None:
             candidate = folder / name
             if candidate.is_file():
                 return candidate
+    if not _IN_DISTRIBUTION:  # walking the distribution's file list costs milliseconds: once
+        _IN_DISTRIBUTION.append(_distribution_library())
+    return _IN_DISTRIBUTION[0]
+
+
+_IN_DISTRIBUTION: list[Path | None] = []  # the installed distribution's library, looked up once
+
+
+def _distribution_library() -> Path | None:
     try:
         files = distribution("fuzzysmc").files or []
     except PackageNotFoundError:
