@@ -110,6 +110,7 @@ def test_resume_is_identical_to_an_uninterrupted_run(tmp_path: Path) -> None:
     assert resumed.computed < 20  # type: ignore[attr-defined]
     assert np.array_equal(full.units, resumed.units)  # type: ignore[attr-defined]
     assert np.array_equal(full.penalised, resumed.penalised)  # type: ignore[attr-defined]
+    assert full.metrics.tobytes() == resumed.metrics.tobytes()  # type: ignore[attr-defined]
 
 
 def test_nsga2_gives_a_front(tmp_path: Path) -> None:
