@@ -85,11 +85,18 @@ def test_same_seed_same_history_and_worker_independence(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     "name", ["suite_paper_case1", "suite_realistic_thrust", "suite_sensor_10hz", "montecarlo_paper"]
 )
-def test_batched_evaluation_is_bit_identical_to_the_monte_carlo_evaluator(name: str) -> None:
+def test_batched_evaluation_is_bit_identical_to_the_monte_carlo_evaluator(
+    name: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The tuner's own C batching (runs converted once, candidates on threads) against the Monte
     Carlo evaluator it replaces (metrics-only runs, traced thrust-limited runs, estimators)."""
+    from fuzzysmc.tune import problem as tp
     from fuzzysmc.tune.problem import COLUMNS, evaluate_candidates, reference_metrics
 
+    def no_fallback(*args: object, **kw: object) -> None:
+        raise AssertionError("the fast path fell back to the Monte Carlo evaluator")
+
+    monkeypatch.setattr(tp, "reference_metrics", no_fallback)
     sc = fuzzysmc.load_scenario(name).with_overrides({"simulation.t_final": 4.0})
     rng = np.random.default_rng(7)
     for kind in ("smc", "fsmc", "pid", "super_twisting", "integral_smc", "cascaded"):
@@ -101,6 +108,18 @@ def test_batched_evaluation_is_bit_identical_to_the_monte_carlo_evaluator(name: 
             for threads in (1, 2, 3):
                 got = evaluate_candidates(p, units, runs, threads=threads)
                 assert got.tobytes() == ref.tobytes(), (name, kind, threads)
+
+
+def test_the_python_backend_falls_back_to_the_monte_carlo_evaluator() -> None:
+    from fuzzysmc.tune.problem import evaluate_candidates, reference_metrics
+
+    sc = _exact().with_overrides({"simulation.t_final": 1.0})
+    p = make_problem(sc, "smc", samples=2, validation=0, backend="python")
+    units = [p.start_unit(), [0.3] * p.dim]
+    got = evaluate_candidates(p, units, [0, 1], threads=2)
+    assert got.tobytes() == reference_metrics(p, units, [0, 1]).tobytes()
+    c = make_problem(sc, "smc", samples=2, validation=0, backend="c")
+    assert np.allclose(got, evaluate_candidates(c, units, [0, 1]), rtol=1e-9, equal_nan=True)
 
 
 def test_resume_is_identical_to_an_uninterrupted_run(tmp_path: Path) -> None:

@@ -232,7 +232,7 @@ class _RunSet:
 
 _RUN_SETS: OrderedDict[tuple[str, tuple[int, ...], int], _RunSet | None] = OrderedDict()
 _RUN_SETS_LOCK = threading.Lock()
-_RUN_SET_SLOTS = 8
+_RUN_SET_SLOTS = 4
 
 
 def _run_set(problem: TuneProblem, runs: tuple[int, ...], chunks: int) -> _RunSet | None:
