@@ -428,7 +428,7 @@ def run(quick: bool) -> Table:
         if math.isfinite(r):
             table.notes.append(f"fuzzysmc python / {peer} (FSMC, same rounds): {r:.2f}x.")
     table.notes.append(
-        "Targets (issue 16): one FSMC run <= 2 s per 1e5 steps, at least as fast as python-control "
+        "Targets: one FSMC run <= 2 s per 1e5 steps, at least as fast as python-control "
         "and opensmc in the same rounds; the parts show where the rest of the time goes."
     )
     ratio = table.value("fuzzysmc c (Python API), FSMC") / table.value("hand-written C, FSMC")

@@ -13,7 +13,7 @@ with ``Δc = max|c - c_hat|``, ``Δm = max|m - m_hat|`` over the parameter bound
 ``|zd_ddot - lam e_dot|``. We estimate ``w_max = |w0| + v_ref + lam_max · scale`` (the speed of sliding
 from the initial error) and ``a_max = a_ref + lam_max (w_max + v_ref)``; these are estimates, not proofs.
 
-Realism extensions (issue 6): a payload drop adds ``|delta_buoyancy|`` to ``δ`` and widens the mass
+Realism extensions: a payload drop adds ``|delta_buoyancy|`` to ``δ`` and widens the mass
 bounds; a vertical current ``|v_c| <= v_max = |mean| + 3 sigma`` adds ``c_max (2 w_max v_max + v_max²)``
 (the drag on the relative velocity); the wave force is inside ``δ`` (``Disturbance.effective_bound``).
 Controllers without a switching gain (PID, super-twisting, cascaded) report ``k_available = inf``.

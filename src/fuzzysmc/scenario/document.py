@@ -64,8 +64,8 @@ class Scenario:
     disturbance: Disturbance = field(default_factory=Disturbance)
     reference: Reference = field(default_factory=Reference)
     controller: ControllerSpec = field(default_factory=ControllerSpec)
-    sensor: DepthSensor | None = None  # [sensor], issue 6
-    estimator: EstimatorSpec = field(default_factory=EstimatorSpec)  # [estimator], issue 6
+    sensor: DepthSensor | None = None  # [sensor]
+    estimator: EstimatorSpec = field(default_factory=EstimatorSpec)  # [estimator]
     simulation: SimulationSpec = field(default_factory=SimulationSpec)
     montecarlo: MonteCarloSpec | None = None  # the [montecarlo] study, docs/montecarlo.md
     tune: TuneSpec | None = None  # the [tune] section, docs/tuning.md

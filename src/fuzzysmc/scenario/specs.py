@@ -99,7 +99,7 @@ class PIDSpec:
     u_limit: float = math.inf
 
 
-# Baselines of issue 6 (control/baselines.py); defaults and their derivation: docs/assumptions.md.
+# The baselines (control/baselines.py); defaults and their derivation: docs/assumptions.md.
 @dataclass(frozen=True, slots=True)
 class SuperTwistingSpec:
     """Super-twisting gains: ``k1`` (N (m/s)^-1/2) and ``k2`` (N/s); uses ``lam`` and ``nominal``."""
