@@ -154,30 +154,23 @@ def _plain_float(sc: fuzzysmc.Scenario, law: bool = True) -> Any:
         zs, ws, us = [0.0] * n, [0.0] * n, [0.0] * n
         h2, h6 = 0.5 * h, h / 6.0
         for k in range(n):
-            if not law:
-                zs[k], ws[k], us[k] = z, w, 0.0
+            if law:
+                e = 1.0 * (z - rz[k])
+                e_dot = 1.0 * (w - rv[k])
+                lam = fs(e, e_dot) if fs else lam0
+                gamma = (1.0 if e * e_dot > 0.0 else 0.0) * fi(e, e_dot) if fi else 0.0
+                s = e_dot + lam * e + gamma
+                kk = fg(s) if fg else k0
+                x = s / phi
+                sw = -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
+                u = (
+                    c_hat * w * abs(w)
+                    + d_hat
+                    + m_hat * (ra[k] - 1.0 * lam * e_dot)
+                    + -1.0 * kk * sw
+                )
+            else:
                 u = 0.0
-                for i in range(sub):
-                    d = bias + noise[(k * sub + i) // hs]
-                    k1 = (u - cd * w * abs(w) - d) / m
-                    w2 = w + h2 * k1
-                    k2 = (u - cd * w2 * abs(w2) - d) / m
-                    w3 = w + h2 * k2
-                    k3 = (u - cd * w3 * abs(w3) - d) / m
-                    w4 = w + h * k3
-                    k4 = (u - cd * w4 * abs(w4) - d) / m
-                    z = z + h6 * (w + 2.0 * w2 + 2.0 * w3 + w4)
-                    w = w + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-                continue
-            e = 1.0 * (z - rz[k])
-            e_dot = 1.0 * (w - rv[k])
-            lam = fs(e, e_dot) if fs else lam0
-            gamma = (1.0 if e * e_dot > 0.0 else 0.0) * fi(e, e_dot) if fi else 0.0
-            s = e_dot + lam * e + gamma
-            kk = fg(s) if fg else k0
-            x = s / phi
-            sw = -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
-            u = c_hat * w * abs(w) + d_hat + m_hat * (ra[k] - 1.0 * lam * e_dot) + -1.0 * kk * sw
             zs[k], ws[k], us[k] = z, w, u
             for i in range(sub):
                 d = bias + noise[(k * sub + i) // hs]

@@ -38,6 +38,7 @@ __all__ = [
     "resolve_backend",
     "run_spec",
     "scenario_digest",
+    "scenario_run",
 ]
 
 BackendChoice = Literal["auto", "python", "c"]
@@ -63,9 +64,8 @@ def scenario_digest(scenario: Scenario) -> str:
     return digest
 
 
-def run_spec(scenario: Scenario, digest: str | None = None) -> RunSpec:
-    """The scenario's run (plant, actuator, disturbance, reference, seed, sensor) with its
-    metadata (``scenario``, ``controller``, ``scenario_sha256``)."""
+def scenario_run(scenario: Scenario) -> RunSpec:
+    """The scenario's run (plant, actuator, disturbance, reference, seed, sensor), no metadata."""
     sc = scenario
     return RunSpec(
         plant=sc.plant,
@@ -74,12 +74,19 @@ def run_spec(scenario: Scenario, digest: str | None = None) -> RunSpec:
         reference=sc.reference,
         seed=sc.seed,
         sensor=sc.sensor,
-        meta={
-            "scenario": sc.name,
-            "controller": sc.controller.label,
-            "scenario_sha256": digest if digest is not None else scenario_digest(sc),
-        },
     )
+
+
+def run_spec(scenario: Scenario, digest: str | None = None) -> RunSpec:
+    """The scenario's run (:func:`scenario_run`) with its metadata (``scenario``, ``controller``,
+    ``scenario_sha256``)."""
+    sc = scenario
+    meta = {
+        "scenario": sc.name,
+        "controller": sc.controller.label,
+        "scenario_sha256": digest if digest is not None else scenario_digest(sc),
+    }
+    return replace(scenario_run(sc), meta=meta)
 
 
 def c_supports(scenario: Scenario) -> bool:

@@ -24,11 +24,10 @@ from fuzzysmc.api import (
 )
 from fuzzysmc.metrics import METRIC_NAMES, Metrics, compute_metrics
 from fuzzysmc.montecarlo.sampling import PARAM_COLUMNS, Study
-from fuzzysmc.plan import batch_key, c_supports
+from fuzzysmc.plan import batch_key, c_supports, scenario_run
 from fuzzysmc.result import Result
 from fuzzysmc.scenario import Scenario
 from fuzzysmc.scenario.montecarlo import FailureSpec
-from fuzzysmc.simulate import RunSpec
 
 __all__ = [
     "FAILURES",
@@ -97,17 +96,7 @@ def _traced(scenarios: Sequence[Scenario], backend: str) -> list[RunMetrics]:
 def _metrics_only_c(scenarios: Sequence[Scenario], threads: int) -> list[RunMetrics]:
     """The C runtime's metrics-only batch (online sums, no traces): runs without a thrust limit."""
     first = scenarios[0]
-    runs = [
-        RunSpec(
-            plant=sc.plant,
-            actuator=sc.actuator,
-            disturbance=sc.disturbance,
-            reference=sc.reference,
-            seed=sc.seed,
-            sensor=sc.sensor,
-        )
-        for sc in scenarios
-    ]
+    runs = [scenario_run(sc) for sc in scenarios]
     metrics = cbackend.simulate_metrics(
         first.controller,
         runs,

@@ -28,7 +28,7 @@ from fuzzysmc.cstructs import unsupported
 from fuzzysmc.metrics import compute_metrics
 from fuzzysmc.montecarlo.evaluate import simulate_metrics
 from fuzzysmc.montecarlo.sampling import Study
-from fuzzysmc.plan import batch_key, c_supports
+from fuzzysmc.plan import batch_key, c_supports, scenario_run
 from fuzzysmc.runspec import RunSpec, Timing
 from fuzzysmc.scenario import ControllerSpec, EstimatorSpec, Scenario, scenario_to_dict
 from fuzzysmc.scenario.tune import OBJECTIVE_METRICS, Constraint, Objective
@@ -267,7 +267,7 @@ def _build_run_set(problem: TuneProblem, runs: tuple[int, ...], chunks: int) -> 
     timing, estimator = first.simulation.timing, first.estimator
     groups = []
     for (traced, _), idx in keys.items():
-        specs = [_spec(scenarios[j]) for j in idx]
+        specs = [scenario_run(scenarios[j]) for j in idx]
         n = min(chunks, len(idx))
         bounds = [len(idx) * i // n for i in range(n + 1)]
         parts = []
@@ -276,17 +276,6 @@ def _build_run_set(problem: TuneProblem, runs: tuple[int, ...], chunks: int) -> 
             parts.append((tuple(idx[a:b]), arrays))
         groups.append(_Group(traced, tuple(specs), tuple(parts)))
     return _RunSet(problem.kind, timing, estimator, tuple(groups))
-
-
-def _spec(sc: Scenario) -> RunSpec:
-    return RunSpec(
-        plant=sc.plant,
-        actuator=sc.actuator,
-        disturbance=sc.disturbance,
-        reference=sc.reference,
-        seed=sc.seed,
-        sensor=sc.sensor,
-    )
 
 
 def _per_run(problem: TuneProblem, obj: Objective, m: NDArray[np.float64]) -> NDArray[np.float64]:
