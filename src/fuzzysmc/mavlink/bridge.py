@@ -301,7 +301,10 @@ class _Bridge:
         if not self._wait_for("depth sample", lambda: self.fresh and math.isfinite(self.depth)):
             self._finish()
             return
-        self.t0 = self.clock.now()
+        # time zero half a period after the first sample: a sensor whose period is a multiple
+        # of ours then delivers each later sample mid-period, not on a tick where the arrival
+        # jitter would decide between two ticks (the estimators count periods between samples)
+        self.t0 = self.clock.now() + 0.5 * self.dt
         if self.o.target is not None:  # a live set point: a step from where the vehicle is
             self.reference = Reference("step", z_start=self.depth, z_final=self.o.target)
         self.event(f"control starts at depth {self.depth:.3f} m", 0.0)
@@ -402,7 +405,7 @@ def run_bridge(
     vehicle
         The vehicle file whose vertical thrust limits and thrust map give ``z``.
     reference
-        The set point, time zero at the first valid depth sample.
+        The set point, time zero half a control period after the first valid depth sample.
     err
         Where the events go as they happen (default ``sys.stderr``).
 
