@@ -216,6 +216,14 @@ def _run_dask(
         engine = f"local:{n} workers"
     futures: list[Any] = []
     interrupted = False
+    quiet = _QuietLogs()
+    main = threading.current_thread() is threading.main_thread()
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        quiet.on()  # from the moment of Ctrl-C: the cluster's lost-connection lines are noise
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, on_sigint) if main else None
     try:
         startup = time.perf_counter() - t0
         t_start = time.perf_counter()
@@ -243,12 +251,14 @@ def _run_dask(
         interrupted = True
         raise
     finally:
-        with _quiet_shutdown(interrupted):
+        with _quiet_shutdown(interrupted, quiet):
             if futures:
                 client.cancel(futures, force=True)
             client.close()
             if cluster is not None:
                 cluster.close()
+        if main:
+            signal.signal(signal.SIGINT, previous)
 
 
 _WORKER_ENV = {"DASK_LOGGING__DISTRIBUTED": "critical"}
@@ -279,21 +289,39 @@ def _quiet_workers() -> Iterator[None]:
                 os.environ.pop(k, None)
 
 
+class _QuietLogs:
+    """The cluster's loggers (``distributed``, ``tornado``, ``asyncio``) silenced and restored."""
+
+    names = ("distributed", "tornado", "asyncio")
+
+    def __init__(self) -> None:
+        self.saved: list[tuple[logging.Logger, int]] | None = None
+
+    def on(self) -> None:
+        if self.saved is None:
+            self.saved = [(lg, lg.level) for lg in map(logging.getLogger, self.names)]
+            for lg, _ in self.saved:
+                lg.setLevel(logging.CRITICAL + 1)
+
+    def off(self) -> None:
+        if self.saved is not None:
+            for lg, level in self.saved:
+                lg.setLevel(level)
+            self.saved = None
+
+
 @contextlib.contextmanager
-def _quiet_shutdown(interrupted: bool) -> Iterator[None]:
+def _quiet_shutdown(interrupted: bool, quiet: _QuietLogs) -> Iterator[None]:
     """After Ctrl-C, close the cluster without its log lines (workers being killed, lost
     connections) and without a second interrupt breaking the shutdown half-way."""
     if not interrupted:
+        quiet.off()
         yield
         return
-    loggers = [logging.getLogger(n) for n in ("distributed", "tornado", "asyncio")]
-    levels = [lg.level for lg in loggers]
-    for lg in loggers:
-        lg.setLevel(logging.CRITICAL + 1)
+    quiet.on()
     try:
         yield
     except KeyboardInterrupt:  # a second Ctrl-C while closing: the workers die with us anyway
         pass
     finally:
-        for lg, level in zip(loggers, levels, strict=True):
-            lg.setLevel(level)
+        quiet.off()
