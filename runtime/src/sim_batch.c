@@ -69,7 +69,7 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
     }
     if (cfg->est.kind != FSMC_EST_NONE) {
         c->has_est = 1;
-        return fsmc_sim_est_init(&c->est, cfg, dt); /* the one construction (sim_ctrl.c) */
+        return fsmc_sim_est_init(&c->est, cfg, dt); /* the one construction (sim_est.c) */
     }
     return FSMC_OK;
 }

@@ -1,9 +1,8 @@
 /*
  * sim_ctrl.c - one controller stepped by its caller (fsmc/sim.h, "incremental controller"):
  * thin entry points over the dispatcher of sim_batch.c (sim_ctrl_internal.h), configured as
- * fsmc_sim_ctrl_replay configures it, so that n steps equal the n rows of a replay bit for bit;
- * and the batch's estimator stepped by its caller ("incremental estimator"), whose construction
- * fsmc_sim_batch itself uses. No allocation, no global state.
+ * fsmc_sim_ctrl_replay configures it, so that n steps equal the n rows of a replay bit for bit
+ * (the incremental estimator is sim_est.c). No allocation, no global state.
  */
 #include <string.h>
 
@@ -45,36 +44,4 @@ fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, fsmc_real_t t, fs
         return FSMC_ERR_NULL;
     }
     return fsmc_sim_ctrl_step_(state, t, z, w, z_d, zd_dot, zd_ddot, out);
-}
-
-fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cfg, fsmc_real_t dt)
-{
-    fsmc_est_cfg_t e;
-    fsmc_est_t fresh;
-    fsmc_status_t st;
-    if (state == 0 || cfg == 0) {
-        return FSMC_ERR_NULL;
-    }
-    if (cfg->est.kind == FSMC_EST_NONE) {
-        return FSMC_ERR_CONFIG;
-    }
-    e = cfg->est;
-    e.dt = dt; /* the simulation dt, as in fsmc_sim_batch */
-    st = fsmc_est_init(&fresh, &e);
-    if (st != FSMC_OK) {
-        return FSMC_ERR_CONFIG; /* *state untouched */
-    }
-    *state = fresh;
-    return FSMC_OK;
-}
-
-void fsmc_sim_est_reset(fsmc_est_t *state)
-{
-    fsmc_est_reset(state); /* NULL-safe */
-}
-
-fsmc_status_t fsmc_sim_est_step(fsmc_est_t *state, fsmc_real_t y, int32_t fresh, fsmc_real_t u,
-                                fsmc_est_out_t *out)
-{
-    return fsmc_est_step(state, y, fresh, u, out);
 }
