@@ -35,6 +35,7 @@ __all__ = [
     "RunMetrics",
     "classify_failure",
     "evaluate_chunk",
+    "needs_traces",
     "saturated_fraction",
     "simulate_metrics",
     "table_schema",
@@ -107,10 +108,14 @@ def _metrics_only_c(scenarios: Sequence[Scenario], threads: int) -> list[RunMetr
     return [RunMetrics(m, 0.0) for m in metrics]
 
 
+def needs_traces(sc: Scenario) -> bool:
+    """Whether a run's metrics need its traces: a finite thrust limit, whose time at the limit
+    the C runtime's metrics-only batch does not measure yet."""
+    return not math.isinf(sc.actuator.thrust_max)
+
+
 def _c_metrics_capable(sc: Scenario) -> bool:
-    if not math.isinf(sc.actuator.thrust_max):
-        return False  # the metrics-only batch does not measure the time at the thrust limit yet
-    return c_supports(sc)
+    return not needs_traces(sc) and c_supports(sc)
 
 
 def simulate_metrics(

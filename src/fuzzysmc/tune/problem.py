@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from fuzzysmc import cbackend
 from fuzzysmc.cstructs import unsupported
 from fuzzysmc.metrics import compute_metrics
-from fuzzysmc.montecarlo.evaluate import simulate_metrics
+from fuzzysmc.montecarlo.evaluate import needs_traces, simulate_metrics
 from fuzzysmc.montecarlo.sampling import Study
 from fuzzysmc.plan import batch_key, c_supports, scenario_run
 from fuzzysmc.runspec import RunSpec, Timing
@@ -147,7 +147,8 @@ def evaluate_candidates(
     rs = _run_set(problem, tuple(runs), max(1, threads))
     ctrls = [problem.controller(u) for u in units]
     fast = [] if rs is None else [c for c, k in enumerate(ctrls) if rs.supports(k)]
-    slow = [c for c in range(len(units)) if c not in set(fast)]
+    fast_set = set(fast)
+    slow = [c for c in range(len(units)) if c not in fast_set]
     if slow:  # the python backend, or features the C runtime lacks: the Monte Carlo evaluator
         out[slow] = reference_metrics(problem, [units[c] for c in slow], runs, threads)
     if rs is None or not fast:
@@ -262,7 +263,7 @@ def _build_run_set(problem: TuneProblem, runs: tuple[int, ...], chunks: int) -> 
         return None
     keys: dict[tuple[bool, tuple[object, ...]], list[int]] = {}
     for j, sc in enumerate(scenarios):  # as the Monte Carlo evaluator groups them
-        keys.setdefault((not math.isinf(sc.actuator.thrust_max), batch_key(sc)), []).append(j)
+        keys.setdefault((needs_traces(sc), batch_key(sc)), []).append(j)
     first = scenarios[0]
     timing, estimator = first.simulation.timing, first.estimator
     groups = []
