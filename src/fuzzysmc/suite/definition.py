@@ -12,6 +12,7 @@ from fuzzysmc import tomlinput
 from fuzzysmc.api import resolve_backend
 from fuzzysmc.design import design
 from fuzzysmc.montecarlo.sampling import make_study
+from fuzzysmc.reference import Reference
 from fuzzysmc.scenario import (
     ControllerSpec,
     Scenario,
@@ -99,7 +100,12 @@ SUITE_CONTROLLERS: tuple[tuple[str, str], ...] = (
 #: The paper's design point, where the hand-picked PID, super-twisting and cascaded gains (the
 #: defaults of their ``[controller.*]`` tables) were chosen: slope (1/s), hitting gain (N), nominal
 #: mass (kg) and step (m); :func:`baseline_gains` scales them from it.
-PAPER_POINT: tuple[float, float, float, float] = (0.2, 20.0, 50.0, 10.0)
+PAPER_POINT: tuple[float, float, float, float] = (
+    ControllerSpec().lam,  # 0.2 1/s
+    ControllerSpec().k,  # 20 N
+    ControllerSpec().nominal.mass,  # 50 kg
+    Reference().scale,  # 10 m
+)
 BASELINE = "smc"
 #: Metrics of the leaderboard, with their units.
 LEADERBOARD_METRICS: tuple[tuple[str, str], ...] = (
