@@ -14,5 +14,7 @@ if [ -f runtime/scripts/test_matrix.sh ]; then
   echo "== C runtime: {float,double} x {-O0,-O2} + ASan/UBSan"
   bash runtime/scripts/test_matrix.sh "${FUZZYSMC_MATRIX_DIR:-build/matrix}"
 fi
-echo "== pytest"
-"$VENV/bin/python" -m pytest --durations=10 "$@"   # the ten slowest tests, in every run
+# pytest-xdist spreads the tests over the machine's cores (FUZZYSMC_TEST_WORKERS=0 runs them in this
+# one process); --durations lists the ten slowest tests in every run.
+echo "== pytest (workers: ${FUZZYSMC_TEST_WORKERS:-auto})"
+"$VENV/bin/python" -m pytest -n "${FUZZYSMC_TEST_WORKERS:-auto}" --durations=10 "$@"
