@@ -40,13 +40,14 @@ from fuzzysmc.control import (
     error_sign,
 )
 from fuzzysmc.estimators import DifferenceEstimator, KalmanCA, LevantDifferentiator, ModelKalman
-from fuzzysmc.export_text import _fis_initializer, _smc_cfg_c, c_real
+from fuzzysmc.export_text import _fis_initializer, c_real, cfg_initializer
 from fuzzysmc.fuzzy import presets
 from fuzzysmc.metrics import METRIC_NAMES, compute_metrics
 from fuzzysmc.plants import DepthPlant, Disturbance
 from fuzzysmc.plants.depth import HeaveBatch, Held
 from fuzzysmc.reference import RefSample
 from fuzzysmc.result import Result
+from fuzzysmc.scenario.kinds import c_model
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "runtime" / "tests" / "vectors" / "golden_vectors.h"
@@ -140,6 +141,11 @@ def _nominal() -> NominalModel:
     return NominalModel(mass=50.0, damping=250.0, disturbance=1.5)
 
 
+def _model_c(nm: NominalModel) -> str:
+    """The C initializer of ``nm`` as a ``fsmc_model_t``."""
+    return "{" + ", ".join(f".{k} = {c_real(v)}" for k, v in c_model(nm).items()) + "}"
+
+
 def _baselines() -> list[tuple[str, Any, str]]:
     """(C initializer of a fsmc_sim_ctrl_cfg_t, python controller, label) of each baseline case."""
     nm = _nominal()
@@ -148,8 +154,8 @@ def _baselines() -> list[tuple[str, Any, str]]:
     for kp, ki, kd, lim in ((40.0, 4.0, 60.0, 30.0), (40.0, 4.0, 60.0, INF)):
         cases.append(
             (
-                f".kind = FSMC_CTRL_PID, .pid = {{.kp = {c_real(kp)}, .ki = {c_real(ki)}, "
-                f".kd = {c_real(kd)}, .u_limit = {c_real(lim)}, .dt = {c_real(dt)}}}",
+                f".kind = FSMC_CTRL_PID, .dt = {c_real(dt)}, .pid = {{.kp = {c_real(kp)}, "
+                f".ki = {c_real(ki)}, .kd = {c_real(kd)}, .u_limit = {c_real(lim)}}}",
                 PID(kp, ki, kd, dt, lim),
                 f"pid u_limit {lim}",
             )
@@ -159,10 +165,9 @@ def _baselines() -> list[tuple[str, Any, str]]:
         st = SuperTwistingSMC(nm, lam=0.2, k1=47.4, k2=22.0, dt=dt, error=error)
         cases.append(
             (
-                f".kind = FSMC_CTRL_STSMC, .stsmc = {{.sigma = {c_real(sg)}, .lam = {c_real(0.2)}, "
-                f".k1 = {c_real(47.4)}, .k2 = {c_real(22.0)}, .m_hat = {c_real(nm.mass)}, "
-                f".c_hat = {c_real(nm.damping)}, .d_hat = {c_real(nm.disturbance)}, "
-                f".dt = {c_real(dt)}}}",
+                f".kind = FSMC_CTRL_STSMC, .dt = {c_real(dt)}, .stsmc = {{.sigma = {c_real(sg)}, "
+                f".lam = {c_real(0.2)}, .k1 = {c_real(47.4)}, .k2 = {c_real(22.0)}, "
+                f".model = {_model_c(nm)}}}",
                 st,
                 f"super_twisting {error}",
             )
@@ -174,10 +179,9 @@ def _baselines() -> list[tuple[str, Any, str]]:
                 )
                 cases.append(
                     (
-                        f".kind = FSMC_CTRL_ISMC, .ismc = {{.sigma = {c_real(sg)}, "
-                        f".lam = {c_real(0.2)}, .k = {c_real(20.0)}, .phi = {c_real(0.05)}, "
-                        f".m_hat = {c_real(nm.mass)}, .c_hat = {c_real(nm.damping)}, "
-                        f".d_hat = {c_real(nm.disturbance)}, .dt = {c_real(dt)}, "
+                        f".kind = FSMC_CTRL_ISMC, .dt = {c_real(dt)}, .phi = {c_real(0.05)}, "
+                        f".ismc = {{.sigma = {c_real(sg)}, .lam = {c_real(0.2)}, "
+                        f".k = {c_real(20.0)}, .model = {_model_c(nm)}, "
                         f".switching = {sw}, .initial = {code}}}",
                         ismc,
                         f"integral_smc {error} {initial} {switching}",
@@ -187,11 +191,10 @@ def _baselines() -> list[tuple[str, Any, str]]:
         cas = CascadedDepthHold(nm, 0.5, 200.0, 200.0, 0.5, lim, dt, ff, 0.2)
         cases.append(
             (
-                f".kind = FSMC_CTRL_CASCADE, .cascade = {{.kp_depth = {c_real(0.5)}, "
-                f".kp_rate = {c_real(200.0)}, .ki_rate = {c_real(200.0)}, "
-                f".rate_max = {c_real(0.5)}, .u_limit = {c_real(lim)}, .lam = {c_real(0.2)}, "
-                f".m_hat = {c_real(nm.mass)}, .c_hat = {c_real(nm.damping)}, "
-                f".d_hat = {c_real(nm.disturbance)}, .dt = {c_real(dt)}, "
+                f".kind = FSMC_CTRL_CASCADE, .dt = {c_real(dt)}, .cascade = {{"
+                f".kp_depth = {c_real(0.5)}, .kp_rate = {c_real(200.0)}, "
+                f".ki_rate = {c_real(200.0)}, .rate_max = {c_real(0.5)}, "
+                f".u_limit = {c_real(lim)}, .lam = {c_real(0.2)}, .model = {_model_c(nm)}, "
                 f".feedforward = {int(ff)}}}",
                 cas,
                 f"cascaded feedforward={ff} u_limit {lim}",
@@ -223,8 +226,7 @@ def _estimators() -> list[tuple[str, Callable[[], Any], str]]:
             f".kind = FSMC_EST_MODEL, {common}, .accel_psd = {c_real(1e-3)}, "
             f".bias_psd = {c_real(1e-3)}, .noise_std = {c_real(0.01)}, "
             f".init_std_w = {c_real(0.5)}, .init_std_x2 = {c_real(0.5)}, "
-            f".m_hat = {c_real(nm.mass)}, .c_hat = {c_real(nm.damping)}, "
-            f".d_hat = {c_real(nm.disturbance)}",
+            f".model = {_model_c(nm)}",
             lambda: ModelKalman(dt, nm, 1e-3, 1e-3, 0.01, 0.5, 0.5),
             "model",
         ),
@@ -567,8 +569,9 @@ def main(out: Path) -> int:
                         "const fsmc_fis_t", "static const fsmc_fis_t"
                     )
                 )
+        doc = f"{sc.controller.label}: sliding mode controller of Eq. (12)"
         parts.append(
-            _smc_cfg_c(name, cfg, sc).replace("const fsmc_smc_cfg_t", "static const fsmc_smc_cfg_t")
+            cfg_initializer("fsmc_smc_cfg_t", f"{name}_smc_cfg", cfg, name, doc, "static ")
         )
         ctrl = fuzzysmc.build_controller(sc.controller, sc.simulation.dt)
         ctrls.append(fuzzysmc.build_controller(sc.controller, sc.simulation.dt))

@@ -119,10 +119,10 @@ int main(int argc, char **argv)
     cfg.sigma = FSMC_R(1.0);
     cfg.lam = FSMC_R(0.2);
     cfg.k = FSMC_R(20.0);
-    cfg.m_hat = FSMC_R(50.0);
-    cfg.c_hat = FSMC_R(250.0);
-    cfg.d_hat = FSMC_R(0.0);
-    cfg.phi = FSMC_R(1.5) * FSMC_R(30.0) * dt / cfg.m_hat;
+    cfg.model.m_hat = FSMC_R(50.0);
+    cfg.model.c_hat = FSMC_R(250.0);
+    cfg.model.d_hat = FSMC_R(0.0);
+    cfg.phi = FSMC_R(1.5) * FSMC_R(30.0) * dt / cfg.model.m_hat;
     if (cfg.phi < FSMC_R(0.01)) {
         cfg.phi = FSMC_R(0.01);
     }

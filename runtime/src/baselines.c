@@ -56,8 +56,8 @@ fsmc_status_t fsmc_stsmc_init(fsmc_stsmc_t *obj, const fsmc_stsmc_cfg_t *cfg)
         return FSMC_ERR_NULL;
     }
     if (!fsmc_bl_sigma_ok_(cfg->sigma) || !fsmc_bl_pos_(cfg->lam) || !fsmc_bl_pos_(cfg->k1) ||
-        !fsmc_bl_pos_(cfg->k2) || !fsmc_bl_pos_(cfg->dt) || !fsmc_bl_pos_(cfg->m_hat) ||
-        !isfinite(cfg->c_hat) || !isfinite(cfg->d_hat)) {
+        !fsmc_bl_pos_(cfg->k2) || !fsmc_bl_pos_(cfg->dt) ||
+        fsmc_model_check(&cfg->model) != FSMC_OK) {
         return FSMC_ERR_CONFIG;
     }
     obj->cfg = *cfg;
@@ -89,8 +89,8 @@ fsmc_status_t fsmc_stsmc_step(fsmc_stsmc_t *obj, fsmc_real_t z, fsmc_real_t w, f
     e_dot = sg * (w - zd_dot);
     lam = g->lam;
     s = e_dot + lam * e;
-    u_eq = fsmc_model_force(g->c_hat, g->d_l_hat, g->net_weight_hat, w) + g->d_hat +
-           g->m_hat * (zd_ddot - sg * lam * e_dot);
+    u_eq = fsmc_model_force(&g->model, w) + g->model.d_hat +
+           g->model.m_hat * (zd_ddot - sg * lam * e_dot);
     sgn = fsmc_bl_sign_(s);
     v = obj->v;
     u_sw = -sg * ((g->k1 * FSMC_SQRT(FSMC_FABS(s))) * sgn + v);
@@ -120,8 +120,8 @@ fsmc_status_t fsmc_ismc_init(fsmc_ismc_t *obj, const fsmc_ismc_cfg_t *cfg)
         return FSMC_ERR_NULL;
     }
     if (!fsmc_bl_sigma_ok_(cfg->sigma) || !fsmc_bl_pos_(cfg->lam) || !fsmc_bl_pos_(cfg->k) ||
-        !fsmc_bl_pos_(cfg->phi) || !fsmc_bl_pos_(cfg->dt) || !fsmc_bl_pos_(cfg->m_hat) ||
-        !isfinite(cfg->c_hat) || !isfinite(cfg->d_hat) || cfg->switching < FSMC_SW_SAT ||
+        !fsmc_bl_pos_(cfg->phi) || !fsmc_bl_pos_(cfg->dt) ||
+        fsmc_model_check(&cfg->model) != FSMC_OK || cfg->switching < FSMC_SW_SAT ||
         cfg->switching > FSMC_SW_TANH ||
         (cfg->initial != FSMC_ISMC_ZERO_SURFACE && cfg->initial != FSMC_ISMC_ZERO)) {
         return FSMC_ERR_CONFIG;
@@ -164,8 +164,8 @@ fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, fsmc_real_t z, fsmc_real_t w, fsm
     }
     gamma = lam2 * i_k;
     s = e_dot + FSMC_R(2.0) * lam * e + gamma;
-    u_eq = fsmc_model_force(g->c_hat, g->d_l_hat, g->net_weight_hat, w) + g->d_hat +
-           g->m_hat * (zd_ddot - sg * (FSMC_R(2.0) * lam * e_dot + lam2 * e));
+    u_eq = fsmc_model_force(&g->model, w) + g->model.d_hat +
+           g->model.m_hat * (zd_ddot - sg * (FSMC_R(2.0) * lam * e_dot + lam2 * e));
     u_sw = -sg * g->k * fsmc_surface_switch(g->switching, s / g->phi);
     u = u_eq + u_sw;
     if (!isfinite(u)) {
@@ -196,7 +196,7 @@ fsmc_status_t fsmc_cascade_init(fsmc_cascade_t *obj, const fsmc_cascade_cfg_t *c
     if (!fsmc_bl_pos_(cfg->kp_depth) || !fsmc_bl_pos_(cfg->kp_rate) ||
         !isfinite(cfg->ki_rate) || cfg->ki_rate < FSMC_R(0.0) || !fsmc_bl_pos_(cfg->rate_max) ||
         !(cfg->u_limit > FSMC_R(0.0)) || !fsmc_bl_pos_(cfg->lam) || !fsmc_bl_pos_(cfg->dt) ||
-        !isfinite(cfg->m_hat) || !isfinite(cfg->c_hat) || !isfinite(cfg->d_hat)) {
+        fsmc_model_check(&cfg->model) != FSMC_OK) {
         return FSMC_ERR_CONFIG;
     }
     obj->cfg = *cfg;
@@ -231,8 +231,8 @@ fsmc_status_t fsmc_cascade_step(fsmc_cascade_t *obj, fsmc_real_t z, fsmc_real_t 
     w_d = (w_d < -g->rate_max) ? -g->rate_max : w_d; /* min(max(x, -r), r) */
     w_d = (w_d > g->rate_max) ? g->rate_max : w_d;
     e_w = w_d - w;
-    u_ff = g->feedforward ? fsmc_model_force(g->c_hat, g->d_l_hat, g->net_weight_hat, w_d) +
-                                g->d_hat + g->m_hat * zd_ddot
+    u_ff = g->feedforward ? fsmc_model_force(&g->model, w_d) + g->model.d_hat +
+                                g->model.m_hat * zd_ddot
                           : FSMC_R(0.0);
     i_k = obj->integral;
     u_raw = g->kp_rate * e_w + g->ki_rate * i_k + u_ff;

@@ -76,7 +76,7 @@ fsmc_status_t fsmc_est_init(fsmc_est_t *obj, const fsmc_est_cfg_t *cfg)
             if (!isfinite(qa) || qa < FSMC_R(0.0) || !isfinite(cfg->bias_psd) ||
                 cfg->bias_psd < FSMC_R(0.0) ||
                 (qa == FSMC_R(0.0) && cfg->bias_psd == FSMC_R(0.0)) ||
-                !fsmc_est_pos_(cfg->m_hat) || !isfinite(cfg->c_hat) || !isfinite(cfg->d_hat)) {
+                fsmc_model_check(&cfg->model) != FSMC_OK) {
                 return FSMC_ERR_CONFIG;
             }
             fsmc_est_ca_noise(t, cfg->bias_psd, obj->q);
@@ -206,12 +206,10 @@ static void fsmc_est_update_(fsmc_est_t *obj, fsmc_real_t y, int32_t fresh, fsmc
             obj->x1 = obj->x1 + t * obj->x2;
             fsmc_est_predict_cov_(obj, t, c, FSMC_R(1.0), t);
         } else {
-            const fsmc_est_cfg_t *g = &obj->cfg;
+            const fsmc_model_t *g = &obj->cfg.model;
             const fsmc_real_t w = obj->x1;
             const fsmc_real_t acc =
-                (u - fsmc_model_force(g->c_hat, g->d_l_hat, g->net_weight_hat, w) - g->d_hat) /
-                    g->m_hat +
-                obj->x2;
+                (u - fsmc_model_force(g, w) - g->d_hat) / g->m_hat + obj->x2;
             fsmc_real_t jac = (FSMC_R(-2.0) * g->c_hat / g->m_hat) * FSMC_FABS(w);
             if (g->d_l_hat != FSMC_R(0.0)) {
                 jac = jac - g->d_l_hat / g->m_hat;

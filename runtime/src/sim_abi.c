@@ -14,6 +14,11 @@
 
 /* struct, field, declared type (array bounds through the capacity macros of the headers) */
 #define FSMC_ABI_FIELDS(X) \
+    X(fsmc_model_t, m_hat, fsmc_real_t) \
+    X(fsmc_model_t, c_hat, fsmc_real_t) \
+    X(fsmc_model_t, d_hat, fsmc_real_t) \
+    X(fsmc_model_t, d_l_hat, fsmc_real_t) \
+    X(fsmc_model_t, net_weight_hat, fsmc_real_t) \
     X(fsmc_mf_t, a, fsmc_real_t) \
     X(fsmc_mf_t, b, fsmc_real_t) \
     X(fsmc_mf_t, c, fsmc_real_t) \
@@ -37,16 +42,12 @@
     X(fsmc_smc_cfg_t, lam, fsmc_real_t) \
     X(fsmc_smc_cfg_t, phi, fsmc_real_t) \
     X(fsmc_smc_cfg_t, k, fsmc_real_t) \
-    X(fsmc_smc_cfg_t, m_hat, fsmc_real_t) \
-    X(fsmc_smc_cfg_t, c_hat, fsmc_real_t) \
-    X(fsmc_smc_cfg_t, d_hat, fsmc_real_t) \
+    X(fsmc_smc_cfg_t, model, fsmc_model_t) \
     X(fsmc_smc_cfg_t, switching, int32_t) \
     X(fsmc_smc_cfg_t, gating, int32_t) \
     X(fsmc_smc_cfg_t, slope, const fsmc_fis_t *) \
     X(fsmc_smc_cfg_t, intercept, const fsmc_fis_t *) \
     X(fsmc_smc_cfg_t, gain, const fsmc_fis_t *) \
-    X(fsmc_smc_cfg_t, d_l_hat, fsmc_real_t) \
-    X(fsmc_smc_cfg_t, net_weight_hat, fsmc_real_t) \
     X(fsmc_pid_cfg_t, kp, fsmc_real_t) \
     X(fsmc_pid_cfg_t, ki, fsmc_real_t) \
     X(fsmc_pid_cfg_t, kd, fsmc_real_t) \
@@ -56,37 +57,25 @@
     X(fsmc_stsmc_cfg_t, lam, fsmc_real_t) \
     X(fsmc_stsmc_cfg_t, k1, fsmc_real_t) \
     X(fsmc_stsmc_cfg_t, k2, fsmc_real_t) \
-    X(fsmc_stsmc_cfg_t, m_hat, fsmc_real_t) \
-    X(fsmc_stsmc_cfg_t, c_hat, fsmc_real_t) \
-    X(fsmc_stsmc_cfg_t, d_hat, fsmc_real_t) \
+    X(fsmc_stsmc_cfg_t, model, fsmc_model_t) \
     X(fsmc_stsmc_cfg_t, dt, fsmc_real_t) \
-    X(fsmc_stsmc_cfg_t, d_l_hat, fsmc_real_t) \
-    X(fsmc_stsmc_cfg_t, net_weight_hat, fsmc_real_t) \
     X(fsmc_ismc_cfg_t, sigma, fsmc_real_t) \
     X(fsmc_ismc_cfg_t, lam, fsmc_real_t) \
     X(fsmc_ismc_cfg_t, k, fsmc_real_t) \
     X(fsmc_ismc_cfg_t, phi, fsmc_real_t) \
-    X(fsmc_ismc_cfg_t, m_hat, fsmc_real_t) \
-    X(fsmc_ismc_cfg_t, c_hat, fsmc_real_t) \
-    X(fsmc_ismc_cfg_t, d_hat, fsmc_real_t) \
+    X(fsmc_ismc_cfg_t, model, fsmc_model_t) \
     X(fsmc_ismc_cfg_t, dt, fsmc_real_t) \
     X(fsmc_ismc_cfg_t, switching, int32_t) \
     X(fsmc_ismc_cfg_t, initial, int32_t) \
-    X(fsmc_ismc_cfg_t, d_l_hat, fsmc_real_t) \
-    X(fsmc_ismc_cfg_t, net_weight_hat, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, kp_depth, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, kp_rate, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, ki_rate, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, rate_max, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, u_limit, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, lam, fsmc_real_t) \
-    X(fsmc_cascade_cfg_t, m_hat, fsmc_real_t) \
-    X(fsmc_cascade_cfg_t, c_hat, fsmc_real_t) \
-    X(fsmc_cascade_cfg_t, d_hat, fsmc_real_t) \
+    X(fsmc_cascade_cfg_t, model, fsmc_model_t) \
     X(fsmc_cascade_cfg_t, dt, fsmc_real_t) \
     X(fsmc_cascade_cfg_t, feedforward, int32_t) \
-    X(fsmc_cascade_cfg_t, d_l_hat, fsmc_real_t) \
-    X(fsmc_cascade_cfg_t, net_weight_hat, fsmc_real_t) \
     X(fsmc_est_cfg_t, kind, int32_t) \
     X(fsmc_est_cfg_t, dt, fsmc_real_t) \
     X(fsmc_est_cfg_t, lipschitz, fsmc_real_t) \
@@ -98,17 +87,14 @@
     X(fsmc_est_cfg_t, noise_std, fsmc_real_t) \
     X(fsmc_est_cfg_t, init_std_w, fsmc_real_t) \
     X(fsmc_est_cfg_t, init_std_x2, fsmc_real_t) \
-    X(fsmc_est_cfg_t, m_hat, fsmc_real_t) \
-    X(fsmc_est_cfg_t, c_hat, fsmc_real_t) \
-    X(fsmc_est_cfg_t, d_hat, fsmc_real_t) \
-    X(fsmc_est_cfg_t, d_l_hat, fsmc_real_t) \
-    X(fsmc_est_cfg_t, net_weight_hat, fsmc_real_t) \
+    X(fsmc_est_cfg_t, model, fsmc_model_t) \
     X(fsmc_sim_ctrl_cfg_t, kind, int32_t) \
     X(fsmc_sim_ctrl_cfg_t, smc, fsmc_smc_cfg_t) \
     X(fsmc_sim_ctrl_cfg_t, pid, fsmc_pid_cfg_t) \
     X(fsmc_sim_ctrl_cfg_t, stsmc, fsmc_stsmc_cfg_t) \
     X(fsmc_sim_ctrl_cfg_t, ismc, fsmc_ismc_cfg_t) \
     X(fsmc_sim_ctrl_cfg_t, cascade, fsmc_cascade_cfg_t) \
+    X(fsmc_sim_ctrl_cfg_t, dt, fsmc_real_t) \
     X(fsmc_sim_ctrl_cfg_t, phi, fsmc_real_t) \
     X(fsmc_sim_ctrl_cfg_t, est, fsmc_est_cfg_t) \
     X(fsmc_sim_cfg_t, n_steps, int64_t) \
@@ -215,7 +201,8 @@
 
 
 #define FSMC_ABI_STRUCTS(X) \
-    X(fsmc_mf_t) X(fsmc_fis_t) X(fsmc_smc_cfg_t) X(fsmc_pid_cfg_t) X(fsmc_stsmc_cfg_t) \
+    X(fsmc_model_t) X(fsmc_mf_t) X(fsmc_fis_t) X(fsmc_smc_cfg_t) X(fsmc_pid_cfg_t) \
+    X(fsmc_stsmc_cfg_t) \
     X(fsmc_ismc_cfg_t) X(fsmc_cascade_cfg_t) X(fsmc_est_cfg_t) X(fsmc_sim_ctrl_cfg_t) \
     X(fsmc_sim_cfg_t) X(fsmc_plant_t) X(fsmc_actuator_cfg_t) X(fsmc_dist_t) X(fsmc_ref_t) \
     X(fsmc_sim_run_t) X(fsmc_sim_metrics_t) X(fsmc_sim_out_t) X(fsmc_sim_abi_t) \

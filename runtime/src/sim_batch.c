@@ -391,8 +391,8 @@ fsmc_status_t fsmc_sim_batch(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_cfg
     if (n_runs < 0) {
         return FSMC_ERR_SIZE;
     }
-    if (fsmc_sim_cfg_check_(cfg) != FSMC_OK ||
-        fsmc_sim_ctrl_init_(&tmpl, ctrl, cfg->dt, &phi) != FSMC_OK) {
+    if (fsmc_sim_cfg_check_(cfg) != FSMC_OK || !(ctrl->dt == cfg->dt) ||
+        fsmc_sim_ctrl_init_(&tmpl, ctrl, &phi) != FSMC_OK) {
         return FSMC_ERR_CONFIG;
     }
     for (r = 0; r < n_runs; ++r) {
@@ -455,11 +455,11 @@ fsmc_status_t fsmc_sim_ctrl_replay(const fsmc_sim_ctrl_cfg_t *ctrl, int64_t n,
     if (n < 0) {
         return FSMC_ERR_SIZE;
     }
-    /* PID and the baselines integrate with the dt of their own cfg, as given (fsmc_sim_batch
-     * replaces it by the simulation dt); the estimator is not used */
+    /* PID and the baselines integrate with ctrl->dt, as in fsmc_sim_batch; the estimator is not
+     * used */
     fsmc_sim_ctrl_cfg_t cc = *ctrl;
     cc.est.kind = FSMC_EST_NONE;
-    if (fsmc_sim_ctrl_init_(&c, &cc, fsmc_sim_replay_dt_(ctrl), &phi) != FSMC_OK) {
+    if (fsmc_sim_ctrl_init_(&c, &cc, &phi) != FSMC_OK) {
         return FSMC_ERR_CONFIG;
     }
     for (i = 0; i < n; ++i) {

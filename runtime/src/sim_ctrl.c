@@ -18,16 +18,20 @@ typedef fsmc_sim_ctrl_state_t fsmc_sim_ctrl_;
 typedef fsmc_sim_ctrl_sig_t fsmc_sim_sig_;
 
 fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *cfg,
-                                  fsmc_real_t dt, fsmc_real_t *phi)
+                                  fsmc_real_t *phi)
 {
+    const fsmc_real_t dt = cfg->dt; /* the one control period and boundary layer */
     fsmc_status_t st;
     c->kind = cfg->kind;
     c->has_est = 0;
     switch (cfg->kind) {
-    case FSMC_CTRL_SMC:
-        *phi = cfg->smc.phi;
-        st = fsmc_smc_init(&c->smc, &cfg->smc);
+    case FSMC_CTRL_SMC: {
+        fsmc_smc_cfg_t g = cfg->smc;
+        g.phi = cfg->phi;
+        *phi = cfg->phi;
+        st = fsmc_smc_init(&c->smc, &g);
         break;
+    }
     case FSMC_CTRL_PID: {
         fsmc_pid_cfg_t pid = cfg->pid;
         pid.dt = dt;
@@ -45,6 +49,7 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
     case FSMC_CTRL_ISMC: {
         fsmc_ismc_cfg_t g = cfg->ismc;
         g.dt = dt;
+        g.phi = cfg->phi;
         *phi = cfg->phi;
         st = fsmc_ismc_init(&c->ismc, &g);
         break;
@@ -64,7 +69,7 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
     }
     if (cfg->est.kind != FSMC_EST_NONE) {
         c->has_est = 1;
-        return fsmc_sim_est_init(&c->est, cfg, dt); /* the one construction (sim_est.c) */
+        return fsmc_sim_est_init(&c->est, cfg); /* the one construction (sim_est.c) */
     }
     return FSMC_OK;
 }
@@ -160,22 +165,6 @@ void fsmc_sim_ctrl_reset_(fsmc_sim_ctrl_ *c)
     }
 }
 
-fsmc_real_t fsmc_sim_replay_dt_(const fsmc_sim_ctrl_cfg_t *ctrl)
-{
-    switch (ctrl->kind) {
-    case FSMC_CTRL_PID:
-        return ctrl->pid.dt;
-    case FSMC_CTRL_STSMC:
-        return ctrl->stsmc.dt;
-    case FSMC_CTRL_ISMC:
-        return ctrl->ismc.dt;
-    case FSMC_CTRL_CASCADE:
-        return ctrl->cascade.dt;
-    default:
-        return FSMC_R(1.0);
-    }
-}
-
 
 fsmc_status_t fsmc_sim_ctrl_init(fsmc_sim_ctrl_state_t *state, const fsmc_sim_ctrl_cfg_t *cfg)
 {
@@ -189,7 +178,7 @@ fsmc_status_t fsmc_sim_ctrl_init(fsmc_sim_ctrl_state_t *state, const fsmc_sim_ct
     memset(&fresh, 0, sizeof fresh); /* the members of the other kinds stay zero */
     cc = *cfg;
     cc.est.kind = FSMC_EST_NONE; /* the controller only, as in fsmc_sim_ctrl_replay */
-    st = fsmc_sim_ctrl_init_(&fresh, &cc, fsmc_sim_replay_dt_(cfg), &phi);
+    st = fsmc_sim_ctrl_init_(&fresh, &cc, &phi);
     if (st != FSMC_OK) {
         return st == FSMC_ERR_NULL ? FSMC_ERR_NULL : FSMC_ERR_CONFIG; /* *state untouched */
     }

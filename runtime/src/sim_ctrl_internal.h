@@ -8,18 +8,16 @@
 
 #include "fsmc/sim.h"
 
-/* Build the controller of cfg (and its estimator when cfg->est.kind != FSMC_EST_NONE); dt
- * replaces the dt of PID, the baselines and the estimator; *phi receives the boundary layer of
- * the reaching metrics. */
+/* Build the controller of cfg (and its estimator when cfg->est.kind != FSMC_EST_NONE); cfg->dt
+ * replaces the dt of PID, the baselines and the estimator, cfg->phi the phi of the SMC and the
+ * integral SMC; *phi receives the boundary layer of the reaching metrics. */
 fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_state_t *c, const fsmc_sim_ctrl_cfg_t *cfg,
-                                  fsmc_real_t dt, fsmc_real_t *phi);
+                                  fsmc_real_t *phi);
 /* One step of the controller (not the estimator); every field of *sig is written. */
 fsmc_status_t fsmc_sim_ctrl_step_(fsmc_sim_ctrl_state_t *c, fsmc_real_t t, fsmc_real_t z,
                                   fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
                                   fsmc_real_t zd_ddot, fsmc_sim_ctrl_sig_t *sig);
 /* Reset the controller and, when present, the estimator. */
 void fsmc_sim_ctrl_reset_(fsmc_sim_ctrl_state_t *c);
-/* The dt of cfg's own member for its kind (1 for the SMC, which has none). */
-fsmc_real_t fsmc_sim_replay_dt_(const fsmc_sim_ctrl_cfg_t *ctrl);
 
 #endif /* FSMC_SIM_CTRL_INTERNAL_H */

@@ -5,7 +5,7 @@
  */
 #include "fsmc/sim.h"
 
-fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cfg, fsmc_real_t dt)
+fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cfg)
 {
     fsmc_est_cfg_t e;
     fsmc_est_t fresh;
@@ -17,7 +17,7 @@ fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cf
         return FSMC_ERR_CONFIG;
     }
     e = cfg->est;
-    e.dt = dt; /* the simulation dt, as in fsmc_sim_batch */
+    e.dt = cfg->dt; /* the batch's one control period */
     st = fsmc_est_init(&fresh, &e);
     if (st != FSMC_OK) {
         return FSMC_ERR_CONFIG; /* *state untouched */

@@ -7,19 +7,6 @@
 
 #include "fis_kernels.h" /* inlined, specialised inference: the tuners' input counts are fixed */
 
-fsmc_real_t fsmc_model_force(fsmc_real_t c_hat, fsmc_real_t d_l_hat, fsmc_real_t net_weight_hat,
-                             fsmc_real_t w)
-{
-    fsmc_real_t f = c_hat * w * FSMC_FABS(w); /* N */
-    if (d_l_hat != FSMC_R(0.0)) {
-        f = f + d_l_hat * w;
-    }
-    if (net_weight_hat != FSMC_R(0.0)) {
-        f = f - net_weight_hat;
-    }
-    return f;
-}
-
 /* Steps 3-5 of a 2-input tuner (slope, intercept), one specialised copy per conjunction. */
 static inline fsmc_real_t fsmc_smc_infer2_(const fsmc_fis_t *fis, const fsmc_fis_mu_t *mu)
 {
@@ -117,9 +104,7 @@ fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg)
     }
     if (!isfinite(cfg->lam) || !(cfg->lam > FSMC_R(0.0)) || !isfinite(cfg->phi) ||
         !(cfg->phi > FSMC_R(0.0)) || !isfinite(cfg->k) || !(cfg->k >= FSMC_R(0.0)) ||
-        !isfinite(cfg->m_hat) || !(cfg->m_hat > FSMC_R(0.0)) || !isfinite(cfg->c_hat) ||
-        !(cfg->c_hat >= FSMC_R(0.0)) || !isfinite(cfg->d_hat) || !isfinite(cfg->d_l_hat) ||
-        !isfinite(cfg->net_weight_hat)) {
+        fsmc_model_check(&cfg->model) != FSMC_OK) {
         return FSMC_ERR_CONFIG;
     }
     if (cfg->switching != FSMC_SW_SAT && cfg->switching != FSMC_SW_SIGN &&
@@ -225,8 +210,8 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     k = (cfg->gain != 0) ? fsmc_smc_gain_(cfg->gain, s) : cfg->k; /* N, Section 4 */
 
     /* N, equivalent control of Eq. (12) with the model estimates */
-    u_eq = fsmc_model_force(cfg->c_hat, cfg->d_l_hat, cfg->net_weight_hat, w) + cfg->d_hat +
-           cfg->m_hat * (zd_ddot - cfg->sigma * lam * e_dot);
+    u_eq = fsmc_model_force(&cfg->model, w) + cfg->model.d_hat +
+           cfg->model.m_hat * (zd_ddot - cfg->sigma * lam * e_dot);
     /* N, switching term, Eqs. (6), (10) */
     u_sw = obj->neg_sigma * k * fsmc_surface_switch(cfg->switching, s / cfg->phi);
     u = u_eq + u_sw;

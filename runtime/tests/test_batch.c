@@ -88,8 +88,8 @@ static fsmc_sim_ctrl_cfg_t make_ctrl(int variant)
         c.kind = FSMC_CTRL_PID;
     } else if (variant == 3) {
         c.smc.slope = c.smc.intercept = c.smc.gain = 0;
-        c.smc.m_hat = FSMC_R(45.0);
-        c.smc.c_hat = FSMC_R(200.0);
+        c.smc.model.m_hat = FSMC_R(45.0);
+        c.smc.model.c_hat = FSMC_R(200.0);
         c.smc.switching = FSMC_SW_SIGN;
     }
     return c;
@@ -102,12 +102,14 @@ static int64_t replay(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_cfg_t *cfg
     fsmc_smc_t smc;
     fsmc_pid_t pid;
     fsmc_pid_cfg_t pcfg = ctrl->pid;
+    fsmc_smc_cfg_t scfg = ctrl->smc;
     fsmc_actuator_t act;
     fsmc_real_t x[3];
     const fsmc_real_t h = cfg->dt / (fsmc_real_t)cfg->substeps;
     int64_t k, i, sig;
-    pcfg.dt = cfg->dt;
-    fsmc_smc_init(&smc, &ctrl->smc);
+    pcfg.dt = ctrl->dt; /* the one control period and boundary layer of the batch */
+    scfg.phi = ctrl->phi;
+    fsmc_smc_init(&smc, &scfg);
     fsmc_pid_init(&pid, &pcfg);
     fsmc_actuator_init(&act, &run->actuator);
     x[0] = run->z0;
@@ -329,7 +331,7 @@ static void check_variant(int variant)
                            g_full[FSMC_SIG_W] + r * NS, g_full[FSMC_SIG_U_S] + r * NS,
                            g_full[FSMC_SIG_S] + r * NS, g_full[FSMC_SIG_S_NOM] + r * NS,
                            n_valid[r], cfg.dt,
-                           (ctrl.kind == FSMC_CTRL_SMC) ? ctrl.smc.phi : (fsmc_real_t)NAN,
+                           (ctrl.kind == FSMC_CTRL_SMC) ? ctrl.phi : (fsmc_real_t)NAN,
                            &runs[r].ref, status[r] == FSMC_RUN_DIVERGED, &met_tr);
         if (!metrics_same(&met_tr, &met[r])) {
             same_tr = 0;
@@ -380,8 +382,12 @@ static void test_invalid(void)
     cfg = make_cfg(0);
     TU_CHECK(fsmc_sim_batch(&ctrl, &cfg, runs, NR, &out) == FSMC_ERR_CONFIG, "decimate 0");
     cfg = make_cfg(1);
-    ctrl.smc.phi = FSMC_R(0.0);
+    ctrl.phi = FSMC_R(0.0);
     TU_CHECK(fsmc_sim_batch(&ctrl, &cfg, runs, NR, &out) == FSMC_ERR_CONFIG, "bad controller");
+    ctrl = make_ctrl(0);
+    ctrl.dt = FSMC_R(0.02);
+    TU_CHECK(fsmc_sim_batch(&ctrl, &cfg, runs, NR, &out) == FSMC_ERR_CONFIG,
+             "controller dt != simulation dt");
     TU_CHECK(fsmc_sim_batch(0, &cfg, runs, NR, &out) == FSMC_ERR_NULL, "NULL ctrl");
     ctrl = make_ctrl(0);
     TU_CHECK(fsmc_sim_batch(&ctrl, &cfg, runs, -1, &out) == FSMC_ERR_SIZE, "negative n_runs");

@@ -42,18 +42,15 @@ static fsmc_sim_ctrl_cfg_t make_cfg(int kind, int fuzzy)
     c.stsmc.lam = FSMC_R(0.3);
     c.stsmc.k1 = FSMC_R(15.0);
     c.stsmc.k2 = FSMC_R(4.0);
-    c.stsmc.m_hat = FSMC_R(50.0);
-    c.stsmc.c_hat = FSMC_R(250.0);
-    c.stsmc.d_hat = FSMC_R(1.5);
-    c.stsmc.dt = FSMC_R(0.05);
+    c.stsmc.model.m_hat = FSMC_R(50.0);
+    c.stsmc.model.c_hat = FSMC_R(250.0);
+    c.stsmc.model.d_hat = FSMC_R(1.5);
     c.ismc.sigma = FSMC_R(-1.0);
     c.ismc.lam = FSMC_R(0.25);
     c.ismc.k = FSMC_R(20.0);
-    c.ismc.phi = FSMC_R(0.05);
-    c.ismc.m_hat = FSMC_R(50.0);
-    c.ismc.c_hat = FSMC_R(250.0);
-    c.ismc.d_hat = FSMC_R(0.0);
-    c.ismc.dt = FSMC_R(0.05);
+    c.ismc.model.m_hat = FSMC_R(50.0);
+    c.ismc.model.c_hat = FSMC_R(250.0);
+    c.ismc.model.d_hat = FSMC_R(0.0);
     c.ismc.switching = FSMC_SW_SAT;
     c.ismc.initial = FSMC_ISMC_ZERO_SURFACE;
     c.cascade.kp_depth = FSMC_R(0.8);
@@ -62,12 +59,12 @@ static fsmc_sim_ctrl_cfg_t make_cfg(int kind, int fuzzy)
     c.cascade.rate_max = FSMC_R(0.5);
     c.cascade.u_limit = FSMC_R(80.0);
     c.cascade.lam = FSMC_R(0.2);
-    c.cascade.m_hat = FSMC_R(50.0);
-    c.cascade.c_hat = FSMC_R(250.0);
-    c.cascade.d_hat = FSMC_R(1.0);
-    c.cascade.dt = FSMC_R(0.05);
+    c.cascade.model.m_hat = FSMC_R(50.0);
+    c.cascade.model.c_hat = FSMC_R(250.0);
+    c.cascade.model.d_hat = FSMC_R(1.0);
     c.cascade.feedforward = 1;
-    c.pid.dt = FSMC_R(0.05);
+    c.dt = FSMC_R(0.05);                                      /* s, every kind's period */
+    c.phi = (kind == FSMC_CTRL_ISMC) ? FSMC_R(0.05) : FSMC_R(0.01); /* m/s */
     c.est.kind = FSMC_EST_KALMAN; /* ignored by the incremental controller and the replay */
     return c;
 }
@@ -167,27 +164,44 @@ static void test_kind(int kind, int fuzzy)
     TU_CHECK(state.has_est == 0, "kind %d: the estimator stays off", kind);
     TU_CHECK(fsmc_sim_ctrl_replay(&cfg, N, &g_in[0][0], &rep[0][0], rep_st) == FSMC_OK,
              "replay kind %d", kind);
+    /* the direct controllers get the configuration's one dt and phi in their own fields */
     switch (kind) {
-    case FSMC_CTRL_SMC:
-        fsmc_smc_init(&smc, &cfg.smc);
+    case FSMC_CTRL_SMC: {
+        fsmc_smc_cfg_t g = cfg.smc;
+        g.phi = cfg.phi;
+        TU_CHECK(fsmc_smc_init(&smc, &g) == FSMC_OK, "direct SMC");
         obj = &smc;
         break;
-    case FSMC_CTRL_PID:
-        fsmc_pid_init(&pid, &cfg.pid);
+    }
+    case FSMC_CTRL_PID: {
+        fsmc_pid_cfg_t g = cfg.pid;
+        g.dt = cfg.dt;
+        TU_CHECK(fsmc_pid_init(&pid, &g) == FSMC_OK, "direct PID");
         obj = &pid;
         break;
-    case FSMC_CTRL_STSMC:
-        fsmc_stsmc_init(&stsmc, &cfg.stsmc);
+    }
+    case FSMC_CTRL_STSMC: {
+        fsmc_stsmc_cfg_t g = cfg.stsmc;
+        g.dt = cfg.dt;
+        TU_CHECK(fsmc_stsmc_init(&stsmc, &g) == FSMC_OK, "direct STSMC");
         obj = &stsmc;
         break;
-    case FSMC_CTRL_ISMC:
-        fsmc_ismc_init(&ismc, &cfg.ismc);
+    }
+    case FSMC_CTRL_ISMC: {
+        fsmc_ismc_cfg_t g = cfg.ismc;
+        g.dt = cfg.dt;
+        g.phi = cfg.phi;
+        TU_CHECK(fsmc_ismc_init(&ismc, &g) == FSMC_OK, "direct ISMC");
         obj = &ismc;
         break;
-    default:
-        fsmc_cascade_init(&cascade, &cfg.cascade);
+    }
+    default: {
+        fsmc_cascade_cfg_t g = cfg.cascade;
+        g.dt = cfg.dt;
+        TU_CHECK(fsmc_cascade_init(&cascade, &g) == FSMC_OK, "direct cascade");
         obj = &cascade;
         break;
+    }
     }
     for (i = 0; i < N; ++i) {
         fsmc_sim_ctrl_sig_t d;
@@ -283,8 +297,15 @@ static void test_errors(void)
     cfg.smc.lam = FSMC_R(-1.0);
     TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_ERR_CONFIG, "lam < 0");
     cfg = make_cfg(FSMC_CTRL_PID, 0);
-    cfg.pid.dt = FSMC_R(0.0);
+    cfg.dt = FSMC_R(0.0);
     TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_ERR_CONFIG, "PID dt = 0");
+    cfg = make_cfg(FSMC_CTRL_PID, 0);
+    cfg.pid.dt = FSMC_R(0.0); /* not read: cfg.dt is the period */
+    TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_OK, "PID's own dt is not read");
+    memcpy(&state, &before, sizeof state);
+    cfg = make_cfg(FSMC_CTRL_CASCADE, 0);
+    cfg.cascade.model.m_hat = FSMC_R(0.0); /* the one rule of fsmc_model_check */
+    TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_ERR_CONFIG, "cascade m_hat = 0");
     TU_CHECK(memcmp(&state, &before, sizeof state) == 0, "a refused init leaves the state");
     cfg = make_cfg(FSMC_CTRL_SMC, 0);
     TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_OK, "init");
@@ -307,7 +328,7 @@ static void test_closed_form(void)
     TU_CHECK(o.v != o.v && o.integral != o.integral, "no baseline signals for the SMC");
 }
 
-/* The incremental estimator: the batch's construction (dt replaces cfg->est.dt), then the same
+/* The incremental estimator: the batch's construction (cfg->dt replaces cfg->est.dt), then the same
  * steps as fsmc_est_step on a directly built estimator, bit for bit; the refusals. */
 static void test_estimator(void)
 {
@@ -319,12 +340,13 @@ static void test_estimator(void)
     const fsmc_real_t dt = FSMC_R(0.05);
     memset(&cfg.est, 0, sizeof cfg.est);
     cfg.est.kind = FSMC_EST_KALMAN;
-    cfg.est.dt = FSMC_R(123.0); /* replaced by dt */
+    cfg.est.dt = FSMC_R(123.0); /* replaced by cfg.dt */
+    cfg.dt = dt;
     cfg.est.jerk_psd = FSMC_R(0.2);
     cfg.est.noise_std = FSMC_R(0.01);
     cfg.est.init_std_w = FSMC_R(0.5);
     cfg.est.init_std_x2 = FSMC_R(0.5);
-    TU_CHECK(fsmc_sim_est_init(&inc, &cfg, dt) == FSMC_OK, "est init");
+    TU_CHECK(fsmc_sim_est_init(&inc, &cfg) == FSMC_OK, "est init");
     e = cfg.est;
     e.dt = dt;
     TU_CHECK(fsmc_est_init(&direct, &e) == FSMC_OK, "direct est init");
@@ -342,12 +364,14 @@ static void test_estimator(void)
     TU_CHECK(inc.first == 1, "reset: the next step initialises");
     before = inc;
     cfg.est.kind = FSMC_EST_NONE;
-    TU_CHECK(fsmc_sim_est_init(&inc, &cfg, dt) == FSMC_ERR_CONFIG, "kind none refused");
+    TU_CHECK(fsmc_sim_est_init(&inc, &cfg) == FSMC_ERR_CONFIG, "kind none refused");
     cfg.est.kind = FSMC_EST_KALMAN;
-    TU_CHECK(fsmc_sim_est_init(&inc, &cfg, FSMC_R(0.0)) == FSMC_ERR_CONFIG, "dt = 0 refused");
+    cfg.dt = FSMC_R(0.0);
+    TU_CHECK(fsmc_sim_est_init(&inc, &cfg) == FSMC_ERR_CONFIG, "dt = 0 refused");
+    cfg.dt = dt;
     TU_CHECK(memcmp(&inc, &before, sizeof inc) == 0, "a refused init leaves the state");
-    TU_CHECK(fsmc_sim_est_init(0, &cfg, dt) == FSMC_ERR_NULL, "NULL state");
-    TU_CHECK(fsmc_sim_est_init(&inc, 0, dt) == FSMC_ERR_NULL, "NULL cfg");
+    TU_CHECK(fsmc_sim_est_init(0, &cfg) == FSMC_ERR_NULL, "NULL state");
+    TU_CHECK(fsmc_sim_est_init(&inc, 0) == FSMC_ERR_NULL, "NULL cfg");
     TU_CHECK(fsmc_sim_est_step(&inc, 0, 1, 0, 0) == FSMC_ERR_NULL, "NULL out");
     fsmc_sim_est_reset(0); /* no crash */
 }

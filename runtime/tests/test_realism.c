@@ -70,9 +70,9 @@ static fsmc_est_cfg_t est_cfg(int32_t kind)
     c.noise_std = FSMC_R(0.01);
     c.init_std_w = FSMC_R(0.5);
     c.init_std_x2 = FSMC_R(0.5);
-    c.m_hat = FSMC_R(50.0);
-    c.c_hat = FSMC_R(250.0);
-    c.d_hat = FSMC_R(0.0);
+    c.model.m_hat = FSMC_R(50.0);
+    c.model.c_hat = FSMC_R(250.0);
+    c.model.d_hat = FSMC_R(0.0);
     return c;
 }
 
@@ -176,8 +176,8 @@ static void test_super_twisting(void)
     g.lam = FSMC_R(0.2);
     g.k1 = FSMC_R(47.4);
     g.k2 = FSMC_R(22.0);
-    g.m_hat = FSMC_R(50.0);
-    g.c_hat = FSMC_R(250.0);
+    g.model.m_hat = FSMC_R(50.0);
+    g.model.c_hat = FSMC_R(250.0);
     g.dt = FSMC_R(0.01);
     TU_CHECK(fsmc_stsmc_init(&c, &g) == FSMC_OK, "stsmc init");
     TU_CHECK(fsmc_stsmc_step(&c, FSMC_R(0.0), FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.0),
@@ -207,8 +207,8 @@ static void test_integral_smc(void)
     g.lam = FSMC_R(0.2);
     g.k = FSMC_R(20.0);
     g.phi = FSMC_R(0.01);
-    g.m_hat = FSMC_R(50.0);
-    g.c_hat = FSMC_R(250.0);
+    g.model.m_hat = FSMC_R(50.0);
+    g.model.c_hat = FSMC_R(250.0);
     g.dt = FSMC_R(0.01);
     g.switching = FSMC_SW_SAT;
     g.initial = FSMC_ISMC_ZERO_SURFACE;
@@ -241,8 +241,8 @@ static void test_cascade(void)
     g.rate_max = FSMC_R(0.5);
     g.u_limit = FSMC_R(50.0);
     g.lam = FSMC_R(0.2);
-    g.m_hat = FSMC_R(50.0);
-    g.c_hat = FSMC_R(250.0);
+    g.model.m_hat = FSMC_R(50.0);
+    g.model.c_hat = FSMC_R(250.0);
     g.dt = FSMC_R(0.01);
     g.feedforward = 1;
     TU_CHECK(fsmc_cascade_init(&c, &g) == FSMC_OK, "cascade init");

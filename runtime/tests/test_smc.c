@@ -4,7 +4,14 @@
 
 static fsmc_fis_t g_slope, g_intercept, g_gain;
 
-static fsmc_smc_cfg_t paper_cfg(void) { return tu_paper_smc().smc; }
+/* The paper's SMC alone: the batch configuration's member, with its one boundary layer. */
+static fsmc_smc_cfg_t paper_cfg(void)
+{
+    const fsmc_sim_ctrl_cfg_t c = tu_paper_smc();
+    fsmc_smc_cfg_t g = c.smc;
+    g.phi = c.phi;
+    return g;
+}
 
 static void test_control_law(void)
 {
@@ -14,7 +21,7 @@ static void test_control_law(void)
     const fsmc_real_t z = FSMC_R(1.5), w = FSMC_R(0.3), zd = FSMC_R(4.0), zdd = FSMC_R(0.1),
                       zddd = FSMC_R(-0.02);
     double e, ed, s, ueq, usw;
-    cfg.d_hat = FSMC_R(3.0);
+    cfg.model.d_hat = FSMC_R(3.0);
     TU_CHECK(fsmc_smc_init(&c, &cfg) == FSMC_OK, "init");
     TU_CHECK(fsmc_smc_step(&c, FSMC_R(0.0), z, w, zd, zdd, zddd, &o) == FSMC_OK, "step");
     e = (double)z - (double)zd;
@@ -146,8 +153,8 @@ static void test_init_errors(void)
     BAD(cfg.sigma = FSMC_R(0.5), "sigma 0.5");
     BAD(cfg.phi = FSMC_R(0.0), "phi 0");
     BAD(cfg.lam = -FSMC_R(1.0), "negative lam");
-    BAD(cfg.m_hat = FSMC_R(0.0), "m_hat 0");
-    BAD(cfg.c_hat = (fsmc_real_t)NAN, "NaN c_hat");
+    BAD(cfg.model.m_hat = FSMC_R(0.0), "m_hat 0");
+    BAD(cfg.model.c_hat = (fsmc_real_t)NAN, "NaN c_hat");
     BAD(cfg.k = -FSMC_R(1.0), "negative k");
     BAD(cfg.switching = 7, "unknown switching");
     BAD(cfg.gating = 3, "unknown gating");
@@ -222,8 +229,10 @@ static int64_t run_loop(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_run_t *r
 {
     fsmc_sim_cfg_t cfg;
     fsmc_sim_out_t out;
+    fsmc_sim_ctrl_cfg_t c = *ctrl;
     int64_t n_valid = 0;
     int32_t status = -1;
+    c.dt = dt; /* the controller runs at the simulation's period */
     memset(&out, 0, sizeof out);
     cfg.n_steps = n;
     cfg.dt = dt;
@@ -234,7 +243,7 @@ static int64_t run_loop(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_run_t *r
     out.metrics = m;
     out.status = &status;
     out.n_valid = &n_valid;
-    TU_CHECK(fsmc_sim_run(ctrl, &cfg, run, &out) == FSMC_OK, "sim ok");
+    TU_CHECK(fsmc_sim_run(&c, &cfg, run, &out) == FSMC_OK, "sim ok");
     TU_CHECK(status == FSMC_RUN_OK, "run ok");
     return n_valid;
 }
@@ -266,7 +275,7 @@ static void test_reaching_time(void)
             const int64_t n = (int64_t)(8.0 / dt + 0.5);
             const double w_max = lam * dz, a_max = K / m + lam * lam * dz;
             const double bound = dt + t_r * (2.0 * cs[ic] * w_max + m * lam) * a_max * dt / K;
-            ctrl.smc.c_hat = (fsmc_real_t)cs[ic];
+            ctrl.smc.model.c_hat = (fsmc_real_t)cs[ic];
             run.plant.damping = (fsmc_real_t)cs[ic];
             run_loop(&ctrl, &run, (fsmc_real_t)dt, n, g_s, g_z, &met);
             err[id] = (double)met.t_reach - t_r;
@@ -291,8 +300,8 @@ static void test_decay_on_surface(void)
     const int64_t n = 30000; /* 30 s */
     double rate_s, rate_e, expect_s;
     int64_t k0, k1;
-    ctrl.smc.phi = FSMC_R(0.5); /* K/(m phi) = 0.8 1/s */
-    ctrl.smc.c_hat = FSMC_R(0.0);
+    ctrl.phi = FSMC_R(0.5); /* K/(m phi) = 0.8 1/s */
+    ctrl.smc.model.c_hat = FSMC_R(0.0);
     run.plant.damping = FSMC_R(0.0);
     run_loop(&ctrl, &run, (fsmc_real_t)dt, n, g_s, g_z, &met);
     TU_CHECK(met.status == FSMC_METRIC_OK, "reached");

@@ -202,18 +202,18 @@ static inline fsmc_sim_ctrl_cfg_t tu_paper_smc(void)
     c.kind = FSMC_CTRL_SMC;
     c.smc.sigma = FSMC_R(1.0);
     c.smc.lam = FSMC_R(0.2);
-    c.smc.phi = FSMC_R(0.01);
     c.smc.k = FSMC_R(20.0);
-    c.smc.m_hat = FSMC_R(50.0);
-    c.smc.c_hat = FSMC_R(250.0);
-    c.smc.d_hat = FSMC_R(0.0);
+    c.smc.model.m_hat = FSMC_R(50.0);
+    c.smc.model.c_hat = FSMC_R(250.0);
+    c.smc.model.d_hat = FSMC_R(0.0);
     c.smc.switching = FSMC_SW_SAT;
     c.smc.gating = FSMC_GATE_CURRENT;
     c.pid.kp = FSMC_R(100.0);
     c.pid.ki = FSMC_R(5.0);
     c.pid.kd = FSMC_R(200.0);
     c.pid.u_limit = FSMC_R(200.0);
-    c.pid.dt = FSMC_R(0.01);
+    c.dt = FSMC_R(0.01);  /* s, the batch's control period */
+    c.phi = FSMC_R(0.01); /* m/s, the SMC's boundary layer */
     return c;
 }
 

@@ -122,7 +122,8 @@ static void replay_smc_group(const char *what, const fsmc_real_t *in, const int 
     }
 }
 
-/* One baseline (or PID) of gv_bl_cfg: init, step. */
+/* One baseline (or PID) of gv_bl_cfg: init (its own dt and phi from the configuration's one),
+ * step. */
 typedef struct {
     fsmc_pid_t pid;
     fsmc_stsmc_t st;
@@ -132,15 +133,21 @@ typedef struct {
 
 static fsmc_status_t bl_init(bl_obj *o, const fsmc_sim_ctrl_cfg_t *cfg)
 {
+    fsmc_pid_cfg_t pid = cfg->pid;
+    fsmc_stsmc_cfg_t st = cfg->stsmc;
+    fsmc_ismc_cfg_t ismc = cfg->ismc;
+    fsmc_cascade_cfg_t cas = cfg->cascade;
+    pid.dt = st.dt = ismc.dt = cas.dt = cfg->dt;
+    ismc.phi = cfg->phi;
     switch (cfg->kind) {
     case FSMC_CTRL_PID:
-        return fsmc_pid_init(&o->pid, &cfg->pid);
+        return fsmc_pid_init(&o->pid, &pid);
     case FSMC_CTRL_STSMC:
-        return fsmc_stsmc_init(&o->st, &cfg->stsmc);
+        return fsmc_stsmc_init(&o->st, &st);
     case FSMC_CTRL_ISMC:
-        return fsmc_ismc_init(&o->ismc, &cfg->ismc);
+        return fsmc_ismc_init(&o->ismc, &ismc);
     default:
-        return fsmc_cascade_init(&o->cas, &cfg->cascade);
+        return fsmc_cascade_init(&o->cas, &cas);
     }
 }
 

@@ -269,7 +269,7 @@ def prepare_controller(
     clib = _check(spec, [], estimator)
     cfg = controller_config(spec, timing.dt)
     config = ControllerConfig(clib, cfg, timing.dt)
-    config.set_estimator(estimator_config(estimator, spec, runs), timing.dt)
+    config.set_estimator(estimator_config(estimator, spec, runs))
     return PreparedController(spec, estimator, config, str(cfg["kind"]))
 
 

@@ -19,6 +19,7 @@ from fuzzysmc.plants.depth import DepthPlant
 from fuzzysmc.plants.disturbance import Disturbance
 from fuzzysmc.realism import IDEAL_SENSOR, substep_hold
 from fuzzysmc.scenario import KINDS, ControllerSpec, EstimatorSpec
+from fuzzysmc.scenario.kinds import c_model
 from fuzzysmc.simulate import RunSpec, Timing, hold_steps, noise_length
 
 __all__ = [
@@ -108,7 +109,10 @@ def unsupported(
 
 def controller_config(spec: ControllerSpec, dt: float) -> dict[str, object]:
     """The runtime's controller configuration for ``spec``: ``kind`` (its C enumerator) and its
-    kind's :attr:`~fuzzysmc.scenario.Kind.c_config` (the C fields; ``dt`` is the batch's)."""
+    kind's :attr:`~fuzzysmc.scenario.Kind.c_config` (the C fields, the nominal model's and
+    ``phi`` included). ``dt`` is not part of it: it is the control period a
+    :class:`~fuzzysmc.native.ControllerConfig` is built with (one field of the C
+    configuration)."""
     kind = KINDS[spec.kind]
     return {"kind": kind.c_kind, **kind.c_config(spec)}
 
@@ -123,7 +127,6 @@ def estimator_config(
     """
     if spec is None or spec.kind == "none":
         return None
-    nm = controller.nominal
     sensor = runs[0].sensor if runs else None
     std = resolved_noise_std(spec, sensor) if spec.kind in ("kalman", "model") else 1.0
     return {
@@ -137,11 +140,7 @@ def estimator_config(
         "noise_std": std,
         "init_std_w": spec.init_std_w,
         "init_std_x2": spec.init_std_a if spec.kind == "kalman" else spec.init_std_b,
-        "m_hat": nm.mass,
-        "c_hat": nm.damping,
-        "d_hat": nm.disturbance,
-        "d_l_hat": nm.linear_damping,
-        "net_weight_hat": nm.net_weight,
+        **c_model(controller.nominal),
     }
 
 

@@ -6,16 +6,23 @@ decimal that reads back to the same binary64, inside ``FSMC_R()``.
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
+import re
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from fuzzysmc._version import __version__
+from fuzzysmc.control.smc import NominalModel
+from fuzzysmc.native.names import c_constant
+from fuzzysmc.native.structs import CONTROLLER_ENUMS
+from fuzzysmc.runtime import find_source_dir
 from fuzzysmc.scenario import Scenario
+from fuzzysmc.scenario.kinds import c_model
 
-__all__ = ["ExportError"]
+__all__ = ["MODEL_FIELDS", "ExportError", "cfg_initializer", "field_notes"]
 
 TUNERS = ("slope", "intercept", "gain")
 _TUNER_DOC = {
@@ -23,14 +30,13 @@ _TUNER_DOC = {
     "intercept": "intercept tuner (paper Table 2): gamma [m/s] from (e [m], e_dot [m/s])",
     "gain": "gain tuner (paper Section 4): k [N] from s [m/s]",
 }
-_SWITCH_C = {"sat": "FSMC_SW_SAT", "sign": "FSMC_SW_SIGN", "tanh": "FSMC_SW_TANH"}
-_GATE_C = {
-    "current": "FSMC_GATE_CURRENT",
-    "initial": "FSMC_GATE_INITIAL",
-    "always": "FSMC_GATE_ALWAYS",
-}
 _CONJ_C = ("FSMC_CONJ_MIN", "FSMC_CONJ_PRODUCT")
 _DEFUZZ_C = ("FSMC_DEFUZZ_WEIGHTED_AVERAGE", "FSMC_DEFUZZ_MAX_AGGREGATION")
+
+
+#: The fields of the runtime's nominal model (``fsmc_model_t``), as the kinds' configurations
+#: name them (:func:`fuzzysmc.scenario.kinds.c_model`).
+MODEL_FIELDS = tuple(c_model(NominalModel()))
 
 
 class ExportError(ValueError):
@@ -181,54 +187,81 @@ extern "C" {{
 """
 
 
-def _smc_cfg_c(name: str, cfg: dict[str, Any], sc: Scenario) -> str:
-    spec = sc.controller
-    conv = "e = z - z_d" if cfg["sigma"] > 0 else "e = z_d - z"
-    lines = [
-        f"/* {c_comment(spec.label)}: sliding mode controller of Eq. (12) */",
-        f"const fsmc_smc_cfg_t {name}_smc_cfg = {{",
-        f"    .sigma = {c_real(cfg['sigma'])}, /* error convention: {conv} */",
-        f"    .lam = {c_real(cfg['lam'])}, /* 1/s, nominal slope */",
-        f"    .phi = {c_real(cfg['phi'])}, /* m/s, boundary layer */",
-        f"    .k = {c_real(cfg['k'])}, /* N, switching gain (gain tuner off) */",
-        f"    .m_hat = {c_real(cfg['m_hat'])}, /* kg, model mass incl. added mass */",
-        f"    .c_hat = {c_real(cfg['c_hat'])}, /* kg/m, model quadratic damping */",
-        f"    .d_hat = {c_real(cfg['d_hat'])}, /* N, model disturbance */",
-        f"    .switching = {_SWITCH_C[str(cfg['switching'])]},",
-        f"    .gating = {_GATE_C[str(cfg['gating'])]}, /* intercept tuner gate */",
-    ]
-    if cfg.get("d_l_hat", 0.0) != 0.0:  # the general heave model's terms (0: omitted, the same)
-        lines.append(f"    .d_l_hat = {c_real(cfg['d_l_hat'])}, /* N s/m, model linear damping */")
-    if cfg.get("net_weight_hat", 0.0) != 0.0:
-        lines.append(f"    .net_weight_hat = {c_real(cfg['net_weight_hat'])}, /* N, model W - B */")
-    for which in TUNERS:
-        if cfg.get(which) is not None:
-            lines.append(f"    .{which} = &{name}_{which},")
+@functools.cache
+def field_notes() -> dict[tuple[str, str], str]:
+    """(struct, field) -> the comment of the field's declaration in the runtime's headers
+    (``include/fsmc/*.h`` of :func:`fuzzysmc.runtime.find_source_dir`; empty without one): the
+    units and bounds the exported initializers repeat, stated in the headers only."""
+    folder = find_source_dir()
+    notes: dict[tuple[str, str], str] = {}
+    if folder is None:
+        return notes
+    for header in sorted((folder / "include" / "fsmc").glob("*.h")):
+        for body, struct in _STRUCT.findall(header.read_text(encoding="utf-8")):
+            for line in body.splitlines():
+                m = _FIELD.match(line)
+                if m:
+                    notes[(struct, m.group(1))] = c_comment(m.group(2))
+    return notes
+
+
+_STRUCT = re.compile(r"typedef struct \{(.*?)\}\s*(\w+);", re.S)
+_FIELD = re.compile(r"\s*[\w\s*]*?\b(\w+)(?:\[[^\]]*\])*;\s*/\*\s*(.*?)\s*\*/")
+
+
+def _line(struct: str, key: str, text: str, indent: str = "    ") -> str:
+    note = field_notes().get((struct, key))
+    return f"{indent}.{key} = {text}," + (f" /* {note} */" if note else "")
+
+
+def cfg_initializer(
+    ctype: str, sym: str, cfg: Mapping[str, object], prefix: str, doc: str, storage: str = ""
+) -> str:
+    """``const <ctype> <sym> = {...};``: a designated initializer of every field of ``cfg`` (the
+    kind's C configuration, :func:`fuzzysmc.cstructs.controller_config`, keyed by the C field
+    names the binding fills too), the nominal model's fields nested in ``.model``, each with the
+    comment of its header declaration. A tuner is ``&<prefix>_<tuner>`` (or 0: off), an
+    enumerated field its enumerator."""
+    model = {k: cfg[k] for k in MODEL_FIELDS if k in cfg}
+    lines = [f"/* {c_comment(doc)} */", f"{storage}const {ctype} {sym} = {{"]
+    for key, value in cfg.items():
+        if key == "kind" or (key in model and key != next(iter(model))):
+            continue
+        if key in model:
+            note = field_notes().get((ctype, "model"))
+            lines.append("    .model = {" + (f" /* {note} */" if note else ""))
+            for k, v in model.items():
+                lines.append(_line("fsmc_model_t", k, c_real(_real(v)), "        "))
+            lines.append("    },")
+        elif key in TUNERS:
+            lines.append(_line(ctype, key, f"&{prefix}_{key}" if value is not None else "0"))
+        elif key in CONTROLLER_ENUMS:
+            lines.append(_line(ctype, key, c_constant(CONTROLLER_ENUMS[key], str(value))))
+        elif isinstance(value, bool):
+            lines.append(_line(ctype, key, str(int(value))))
         else:
-            lines.append(f"    .{which} = 0, /* tuner off */")
+            lines.append(_line(ctype, key, c_real(_real(value))))
     lines.append("};")
     return "\n".join(lines)
 
 
-def _pid_cfg_c(name: str, sc: Scenario) -> str:
-    pid = sc.controller.pid
-    assert pid is not None  # guaranteed by scenario validation for kind = "pid"
-    return "\n".join(
-        [
-            "/* PID baseline: e = z_d - z, conditional-integration anti-windup */",
-            f"const fsmc_pid_cfg_t {name}_pid_cfg = {{",
-            f"    .kp = {c_real(pid.kp)}, /* N/m */",
-            f"    .ki = {c_real(pid.ki)}, /* N/(m s) */",
-            f"    .kd = {c_real(pid.kd)}, /* N s/m */",
-            f"    .u_limit = {c_real(pid.u_limit)}, /* N */",
-            f"    .dt = {c_real(sc.simulation.dt)}, /* s, integration period */",
-            "};",
-        ]
-    )
+def _real(value: object) -> float:
+    if not isinstance(value, (int, float)):
+        raise TypeError(f"expected a number, got {type(value).__name__}")
+    return float(value)
+
+
+def _cfg_c(name: str, cfg: dict[str, Any], sc: Scenario) -> str:
+    if cfg["kind"] == "pid":
+        fields = {k: v for k, v in cfg.items() if k != "kind"}
+        fields["dt"] = sc.simulation.dt  # s, the period its integrator assumes
+        doc = "PID baseline: e = z_d - z, conditional-integration anti-windup (fsmc/pid.h)"
+        return cfg_initializer("fsmc_pid_cfg_t", f"{name}_pid_cfg", fields, name, doc)
+    doc = f"{sc.controller.label}: sliding mode controller of Eq. (12) (fsmc/smc.h)"
+    return cfg_initializer("fsmc_smc_cfg_t", f"{name}_smc_cfg", cfg, name, doc)
 
 
 def config_c(sc: Scenario, name: str, cfg: dict[str, Any], tuners: Sequence[str]) -> str:
-    is_pid = cfg["kind"] == "pid"
     fis_list = [cfg[w] for w in tuners]
     parts = [
         f"""/*
@@ -249,7 +282,7 @@ def config_c(sc: Scenario, name: str, cfg: dict[str, Any], tuners: Sequence[str]
         )
     for which in tuners:
         parts.append(_fis_initializer(f"{name}_{which}", cfg[which], which) + "\n")
-    parts.append((_pid_cfg_c(name, sc) if is_pid else _smc_cfg_c(name, cfg, sc)) + "\n")
+    parts.append(_cfg_c(name, cfg, sc) + "\n")
     parts.append(
         f"const fsmc_real_t {name}_dt = {c_real(sc.simulation.dt)}; /* s, control period */\n"
     )

@@ -115,14 +115,16 @@ def test_estimator_numbers_keep_their_value(clib: native.CLib) -> None:
     """numpy float32 (and other real scalars) are converted, not silently replaced by 0."""
     ctrl = native.ControllerConfig(clib, {"kind": "pid", "kp": np.float32(2.5)}, 0.01)
     est = {"kind": "kalman", "noise_std": np.float32(0.25), "jerk_psd": np.int64(3)}
-    ctrl.set_estimator(est, 0.01)
+    ctrl.set_estimator(est)
     e = ctrl.cfg.est
     assert e.noise_std == 0.25 and e.jerk_psd == 3.0 and ctrl.cfg.pid.kp == 2.5
-    assert e.kind == clib.enums["fsmc_est_kind_t"]["kalman"] and e.dt == 0.01
+    # the one control period: the configuration's, not the estimator's (nor the PID's) own
+    assert e.kind == clib.enums["fsmc_est_kind_t"]["kalman"] and ctrl.cfg.dt == 0.01
+    assert e.dt == 0.0 and ctrl.cfg.pid.dt == 0.0
     with pytest.raises(TypeError, match=r"estimator\.noise_std"):
-        ctrl.set_estimator({"kind": "kalman", "noise_std": "0.25"}, 0.01)
+        ctrl.set_estimator({"kind": "kalman", "noise_std": "0.25"})
     with pytest.raises(ValueError, match="unknown keys"):
-        ctrl.set_estimator({"kind": "kalman", "noise": 1.0}, 0.01)
+        ctrl.set_estimator({"kind": "kalman", "noise": 1.0})
 
 
 def test_controller_phi_accepts_numpy_scalars(clib: native.CLib) -> None:

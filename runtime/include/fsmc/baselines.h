@@ -14,8 +14,9 @@
 #ifndef FSMC_BASELINES_H
 #define FSMC_BASELINES_H
 
-#include "fsmc/types.h"
+#include "fsmc/nominal.h"
 #include "fsmc/smc.h"
+#include "fsmc/types.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,12 +47,8 @@ typedef struct {
     fsmc_real_t lam;   /* 1/s (> 0) */
     fsmc_real_t k1;    /* N (m/s)^-1/2 (> 0) */
     fsmc_real_t k2;    /* N/s (> 0) */
-    fsmc_real_t m_hat; /* kg (> 0) */
-    fsmc_real_t c_hat; /* kg/m */
-    fsmc_real_t d_hat; /* N */
+    fsmc_model_t model; /* the nominal model (fsmc/nominal.h) */
     fsmc_real_t dt;    /* s (> 0) */
-    fsmc_real_t d_l_hat;        /* N s/m, model linear damping (>= 0; 0 = none) */
-    fsmc_real_t net_weight_hat; /* N, model net weight W - B (positive sinks; 0 = none) */
 } fsmc_stsmc_cfg_t;
 
 typedef struct {
@@ -76,14 +73,10 @@ typedef struct {
     fsmc_real_t lam;     /* 1/s (> 0) */
     fsmc_real_t k;       /* N (> 0) */
     fsmc_real_t phi;     /* m/s (> 0) */
-    fsmc_real_t m_hat;   /* kg (> 0) */
-    fsmc_real_t c_hat;   /* kg/m */
-    fsmc_real_t d_hat;   /* N */
+    fsmc_model_t model;  /* the nominal model (fsmc/nominal.h) */
     fsmc_real_t dt;      /* s (> 0) */
     int32_t switching;   /* fsmc_switch_t (fsmc/surface.h) */
     int32_t initial;     /* fsmc_ismc_init_t */
-    fsmc_real_t d_l_hat;        /* N s/m, model linear damping (>= 0; 0 = none) */
-    fsmc_real_t net_weight_hat; /* N, model net weight W - B (positive sinks; 0 = none) */
 } fsmc_ismc_cfg_t;
 
 typedef struct {
@@ -110,13 +103,9 @@ typedef struct {
     fsmc_real_t rate_max; /* m/s (> 0) */
     fsmc_real_t u_limit;  /* N (> 0, may be +Inf) */
     fsmc_real_t lam;      /* 1/s (> 0), slope of the logged s_nom */
-    fsmc_real_t m_hat;    /* kg */
-    fsmc_real_t c_hat;    /* kg/m */
-    fsmc_real_t d_hat;    /* N */
+    fsmc_model_t model;   /* the nominal model of u_ff (fsmc/nominal.h) */
     fsmc_real_t dt;       /* s (> 0) */
     int32_t feedforward;  /* 1: add u_ff */
-    fsmc_real_t d_l_hat;        /* N s/m, model linear damping (>= 0; 0 = none) */
-    fsmc_real_t net_weight_hat; /* N, model net weight W - B (positive sinks; 0 = none) */
 } fsmc_cascade_cfg_t;
 
 typedef struct {

@@ -12,12 +12,13 @@
  *   FSMC_EST_LEVANT     : first-order robust exact differentiator, c1 = lambda1 sqrt(L),
  *                         c0 = lambda0 L, Euler at T, injection held between samples.
  *   FSMC_EST_KALMAN     : constant-acceleration Kalman filter, state (z, w, a), jerk PSD q.
- *   FSMC_EST_MODEL      : EKF on the nominal heave model (m_hat, c_hat, d_hat) driven by u,
+ *   FSMC_EST_MODEL      : EKF on the nominal heave model (cfg.model) driven by u,
  *                         state (z, w, b) with b a random-walk acceleration bias.
  */
 #ifndef FSMC_ESTIMATORS_H
 #define FSMC_ESTIMATORS_H
 
+#include "fsmc/nominal.h"
 #include "fsmc/types.h"
 
 #ifdef __cplusplus
@@ -44,11 +45,7 @@ typedef struct {
     fsmc_real_t noise_std;   /* m, sqrt(R) (> 0), kalman / model */
     fsmc_real_t init_std_w;  /* m/s (> 0), kalman / model */
     fsmc_real_t init_std_x2; /* m/s^2 (> 0): init_std_a (kalman) or init_std_b (model) */
-    fsmc_real_t m_hat;       /* kg (> 0), model */
-    fsmc_real_t c_hat;       /* kg/m, model */
-    fsmc_real_t d_hat;       /* N, model */
-    fsmc_real_t d_l_hat;        /* N s/m, model linear damping (>= 0; 0 = none) */
-    fsmc_real_t net_weight_hat; /* N, model net weight W - B (positive sinks; 0 = none) */
+    fsmc_model_t model;      /* the nominal model (fsmc/nominal.h), model kind only */
 } fsmc_est_cfg_t;
 
 typedef struct {

@@ -1,5 +1,6 @@
 /*
- * fsmc/fsmc.h - umbrella header of the controller library (fsmc): FIS, surface, SMC, PID,
+ * fsmc/fsmc.h - umbrella header of the controller library (fsmc): FIS, nominal model, surface,
+ * SMC, PID,
  * estimators and the baseline controllers. The host-only simulation
  * (fsmc/sim.h, library fsmc_sim) is not included: a vehicle never needs it.
  */
@@ -8,6 +9,7 @@
 
 #include "fsmc/types.h"
 #include "fsmc/fis.h"
+#include "fsmc/nominal.h"
 #include "fsmc/surface.h"
 #include "fsmc/smc.h"
 #include "fsmc/pid.h"

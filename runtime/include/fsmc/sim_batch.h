@@ -35,12 +35,15 @@ typedef enum {
 #define FSMC_CTRL_ISMC FSMC_CTRL_INTEGRAL_SMC
 #define FSMC_CTRL_CASCADE FSMC_CTRL_CASCADED
 
-/* Controller (and estimator) shared by all runs of a batch; the dt of pid, stsmc, ismc, cascade
- * and est is replaced by the simulation dt. est.kind = FSMC_EST_NONE: the controller acts on the
- * true state and the sensor fields of the runs are ignored; otherwise every run's sensor feeds the
- * estimator and the controller acts on (z_hat, w_hat). The members after kind are one
- * configuration per enumerator of fsmc_ctrl_kind_t, in the enumerators' order (the Python binding
- * finds a kind's member by this rule). */
+/* Controller (and estimator) shared by all runs of a batch. est.kind = FSMC_EST_NONE: the
+ * controller acts on the true state and the sensor fields of the runs are ignored; otherwise every
+ * run's sensor feeds the estimator and the controller acts on (z_hat, w_hat). The members after
+ * kind are one configuration per enumerator of fsmc_ctrl_kind_t, in the enumerators' order (the
+ * Python binding finds a kind's member by this rule).
+ * The control period and the boundary layer are stated once, here: dt replaces the dt of pid,
+ * stsmc, ismc, cascade and est, and phi the phi of smc and ismc (those members' own dt and phi are
+ * not read; leave them 0). fsmc_sim_batch, fsmc_sim_ctrl_replay and the incremental API all read
+ * these two; fsmc_sim_batch also requires dt to equal its fsmc_sim_cfg_t.dt. */
 typedef struct {
     int32_t kind; /* fsmc_ctrl_kind_t */
     fsmc_smc_cfg_t smc;
@@ -48,7 +51,9 @@ typedef struct {
     fsmc_stsmc_cfg_t stsmc;
     fsmc_ismc_cfg_t ismc;
     fsmc_cascade_cfg_t cascade;
-    fsmc_real_t phi; /* m/s, boundary layer of the reaching metrics for the baselines */
+    fsmc_real_t dt;  /* s, control period (> 0 for PID, the baselines and an estimator) */
+    fsmc_real_t phi; /* m/s, boundary layer: the SMC's and the integral SMC's (> 0), and that of
+                      * the reaching metrics of every kind but PID (which has none: NaN) */
     fsmc_est_cfg_t est;
 } fsmc_sim_ctrl_cfg_t;
 
@@ -287,7 +292,7 @@ typedef struct {
 } fsmc_sim_ctrl_state_t;
 
 /* Validate cfg and reset the state, as fsmc_sim_ctrl_replay does: PID and the baselines integrate
- * with the dt of their own member of cfg, the estimator of cfg is not used. Returns FSMC_OK,
+ * with cfg->dt, the estimator of cfg is not used. Returns FSMC_OK,
  * FSMC_ERR_NULL or FSMC_ERR_CONFIG (an unknown kind or a value the kind's init rejects). */
 fsmc_status_t fsmc_sim_ctrl_init(fsmc_sim_ctrl_state_t *state, const fsmc_sim_ctrl_cfg_t *cfg);
 
@@ -307,8 +312,8 @@ fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, fsmc_real_t t, fs
 /*
  * The estimator of a batch stepped by its caller (the MAVLink bridge when the vehicle sends no
  * heave rate), built as fsmc_sim_batch builds it: fsmc_sim_est_init configures *state from
- * cfg->est with dt replacing cfg->est.dt (fsmc_sim_batch passes the simulation dt; the batch's
- * own estimator is built by this function), and fsmc_sim_est_step is the batch's per-period call
+ * cfg->est with cfg->dt replacing cfg->est.dt (the batch's own estimator is built by this
+ * function), and fsmc_sim_est_step is the batch's per-period call
  * (fsmc_est_step of fsmc/estimators.h, whose non-finite rules apply): y the latest (held) depth
  * reading [m], fresh = 1 when y is a new sample, u the saturated command of the previous period
  * [N] (0 at the first call). n steps after init or reset give, bit for bit, the z_hat, w_hat and
@@ -318,8 +323,7 @@ fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, fsmc_real_t t, fs
 
 /* FSMC_OK, FSMC_ERR_NULL, or FSMC_ERR_CONFIG (kind FSMC_EST_NONE or a value fsmc_est_init
  * rejects; *state is then untouched). */
-fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cfg,
-                                fsmc_real_t dt);
+fsmc_status_t fsmc_sim_est_init(fsmc_est_t *state, const fsmc_sim_ctrl_cfg_t *cfg);
 /* Forget the state (the next step initialises from its reading). */
 void fsmc_sim_est_reset(fsmc_est_t *state);
 /* One control period; returns what fsmc_est_step returns (FSMC_OK, FSMC_ERR_NONFINITE with the

@@ -10,7 +10,8 @@
  *   s     = e_dot + lam e + gamma                                 [m/s]  Eqs. 2, 9
  *   s_nom = e_dot + cfg.lam e                                     [m/s]  fixed nominal surface
  *   k     = cfg.k   or gain FIS(s)                                [N]    Section 4
- *   u_eq  = F(w) + d_hat + m_hat (zd_ddot - sigma lam e_dot)   [N], F = fsmc_model_force
+ *   u_eq  = F(w) + d_hat + m_hat (zd_ddot - sigma lam e_dot)   [N], F = fsmc_model_force,
+ *           with m_hat, d_hat of cfg.model (fsmc/nominal.h)
  *   u_sw  = -sigma k sw(s / phi)                                  [N]
  *   u     = u_eq + u_sw                                           [N]    Eq. 12
  * Gate of the intercept tuner: CURRENT -> 1 if e*e_dot > 0 else 0 (every step); INITIAL -> the
@@ -20,6 +21,7 @@
 #define FSMC_SMC_H
 
 #include "fsmc/fis.h"
+#include "fsmc/nominal.h"
 #include "fsmc/surface.h"
 #include "fsmc/types.h"
 
@@ -34,23 +36,13 @@ typedef struct {
     fsmc_real_t lam;     /* 1/s, nominal slope (> 0) */
     fsmc_real_t phi;     /* m/s, boundary-layer thickness (> 0) */
     fsmc_real_t k;       /* N, switching gain when the gain tuner is off (>= 0) */
-    fsmc_real_t m_hat;   /* kg, model mass incl. added mass (> 0), Eq. 12 */
-    fsmc_real_t c_hat;   /* kg/m, model quadratic damping (>= 0), Eq. 12 */
-    fsmc_real_t d_hat;   /* N, model disturbance (finite), Eq. 12 */
+    fsmc_model_t model;  /* the nominal model of Eq. 12 (fsmc/nominal.h) */
     int32_t switching;   /* fsmc_switch_t */
     int32_t gating;      /* fsmc_gate_t, intercept tuner only */
     const fsmc_fis_t *slope;     /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     const fsmc_fis_t *intercept; /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     const fsmc_fis_t *gain;      /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
-    fsmc_real_t d_l_hat;        /* N s/m, model linear damping (>= 0; 0 = none) */
-    fsmc_real_t net_weight_hat; /* N, model net weight W - B (positive sinks; 0 = none) */
 } fsmc_smc_cfg_t;
-
-/* The force the nominal model says the hull needs at heave speed w [N]: c_hat w|w|, then
- * + d_l_hat w and - net_weight_hat when those are non-zero (skipped when 0, so the paper's
- * c_hat w|w| is unchanged bit for bit). Every controller's u_eq and the model EKF use it. */
-fsmc_real_t fsmc_model_force(fsmc_real_t c_hat, fsmc_real_t d_l_hat, fsmc_real_t net_weight_hat,
-                             fsmc_real_t w);
 
 /* Controller object (caller-owned; the FIS data it points to must outlive it). */
 typedef struct {

@@ -182,9 +182,13 @@ class Batch:
             raise ValueError("need n_steps >= 1, substeps >= 1 and dt > 0")
         if isinstance(controller, ControllerConfig):
             ctrl = controller
+            if not ctrl.cfg.dt == dt:
+                raise ValueError(
+                    f"controller: its control period is {ctrl.cfg.dt} s, the batch's dt {dt} s"
+                )
         else:
             ctrl = ControllerConfig(clib, controller, float(dt))
-            ctrl.set_estimator(estimator, float(dt))
+            ctrl.set_estimator(estimator)
         self.clib = clib
         self.controller = ctrl
         self.n_runs = int(runs.shape[0])
@@ -329,11 +333,12 @@ def run_batch(
     Parameters
     ----------
     controller
-        A :class:`~fuzzysmc.native.ControllerConfig` built once (its estimator already set;
-        ``estimator`` is then ignored), or a mapping of plain numbers and FIS descriptions:
+        A :class:`~fuzzysmc.native.ControllerConfig` built once with this ``dt`` (its estimator
+        already set; ``estimator`` is then ignored), or a mapping of plain numbers and FIS descriptions:
         ``kind`` (an enumerator of ``fsmc_ctrl_kind_t``: ``"smc"`` default, ``"pid"``, ...), the
-        fields of that kind's configuration struct by their C names (SMC: ``sigma``, ``lam``
-        [1/s], ``phi`` [m/s], ``k`` [N], ``m_hat`` [kg], ``c_hat`` [kg/m], ``d_hat`` [N],
+        leaf fields of that kind's configuration struct by their C names (SMC: ``sigma``, ``lam``
+        [1/s], ``phi`` [m/s], ``k`` [N], the nominal model's ``m_hat`` [kg], ``c_hat`` [kg/m],
+        ``d_hat`` [N], ``d_l_hat`` [N s/m], ``net_weight_hat`` [N],
         ``switching``, ``gating``, ``slope``, ``intercept``, ``gain`` as FIS-like objects or
         None; PID: ``kp``, ``ki``, ``kd``, ``u_limit``; ...), the omitted ones taking
         :data:`~fuzzysmc.native.CONTROLLER_DEFAULTS`, and ``phi``; see

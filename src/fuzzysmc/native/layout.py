@@ -3,7 +3,8 @@
 :func:`check_layout` compares every field (name, offset, type, size) of every struct that crosses
 the boundary with the library's own table (``fsmc_sim_abi_fields``, filled by the compiler that
 built it); :func:`dtype_of` gives the numpy structured dtype of a struct, offsets included;
-:func:`enum_table` the Python names of an enum's values.
+:func:`enum_table` the Python names of an enum's values; :func:`leaf_fields` the fields of a
+struct with its nested structs opened (the one field list the binding fills configurations from).
 """
 
 from __future__ import annotations
@@ -15,7 +16,14 @@ import numpy as np
 
 from .names import ENUM_PREFIXES, python_name
 
-__all__ = ["BOUNDARY_STRUCTS", "boundary_structs", "check_layout", "dtype_of", "enum_table"]
+__all__ = [
+    "BOUNDARY_STRUCTS",
+    "boundary_structs",
+    "check_layout",
+    "dtype_of",
+    "enum_table",
+    "leaf_fields",
+]
 
 BOUNDARY_STRUCTS: tuple[str, ...] = (
     "fsmc_fis_t",
@@ -97,6 +105,26 @@ def dtype_of(ffi: Any, ctype: Any) -> np.dtype[np.void]:
     }
     dtype: np.dtype[np.void] = np.dtype(spec)  # type: ignore[call-overload]
     return dtype
+
+
+def leaf_fields(ffi: Any, ctype: Any) -> dict[str, tuple[str, ...]]:
+    """Leaf field name -> its path in the struct ``ctype`` (a name or a cffi type), in declaration
+    order: a field of a nested struct (``fsmc_smc_cfg_t.model``, a ``fsmc_model_t``) is named by
+    its own C name (``m_hat`` -> ``("model", "m_hat")``); arrays and pointers are leaves. The
+    leaf names of a struct must be unique (``ValueError`` otherwise: they are the keys a
+    configuration is given by)."""
+    ct = ffi.typeof(ctype) if isinstance(ctype, str) else ctype
+    out: dict[str, tuple[str, ...]] = {}
+    for name, f in ct.fields or []:
+        if f.type.kind == "struct":
+            inner = {leaf: (name, *path) for leaf, path in leaf_fields(ffi, f.type).items()}
+        else:
+            inner = {name: (name,)}
+        for leaf, path in inner.items():
+            if leaf in out:
+                raise ValueError(f"{ct.cname}: two fields named {leaf!r} once nesting is opened")
+            out[leaf] = path
+    return out
 
 
 def enum_table(ffi: Any, enum: str) -> dict[str, int]:

@@ -20,7 +20,7 @@ import cffi
 import numpy as np
 
 from .cdef import CDEF_NAME, declarations
-from .layout import check_layout, dtype_of, enum_tables
+from .layout import check_layout, dtype_of, enum_tables, leaf_fields
 from .signals import KindSignals, kind_signals
 
 __all__ = [
@@ -68,7 +68,8 @@ class CLib:
         ((name in the results, signal), ...): the signals the batch fills for that kind
         (:mod:`fuzzysmc.native.signals`).
     est_params : tuple of str
-        The estimator's real-valued parameters: fields of ``fsmc_est_cfg_t`` after ``kind``, ``dt``.
+        The estimator's real-valued parameters: the leaf fields of ``fsmc_est_cfg_t`` (its
+        nominal model's ``m_hat``... included) but ``kind`` and ``dt``.
     max_inputs, max_terms, max_rules : int
         Capacities of ``fsmc_fis_t``.
     run_dtype, metrics_dtype, fis_dtype, out_dtype : numpy.dtype
@@ -138,7 +139,7 @@ class CLib:
             ) from exc
         self.ctrl_signals: KindSignals = ctrl_signals
         self.est_signals: KindSignals = est_signals
-        est_fields = [n for n, f in ffi.typeof("fsmc_est_cfg_t").fields]
+        est_fields = leaf_fields(ffi, "fsmc_est_cfg_t")
         self.est_params: tuple[str, ...] = tuple(n for n in est_fields if n not in ("kind", "dt"))
         self.max_inputs = int(abi.max_inputs)
         self.max_terms = int(abi.max_terms)

@@ -124,7 +124,7 @@ class EstimatorState:
         :attr:`CLib.est_params`; :func:`fuzzysmc.cstructs.estimator_config` gives it from a
         scenario), not ``None`` nor kind ``"none"``.
     dt
-        Control period (s): replaces the mapping's, as ``fsmc_sim_batch`` does.
+        Control period (s): the configuration's one period, as in ``fsmc_sim_batch``.
     lib
         The library (default: :func:`~fuzzysmc.native.load_library`).
 
@@ -148,12 +148,13 @@ class EstimatorState:
         clib = lib if lib is not None else load_library()
         self.clib = clib
         ffi = clib.ffi
-        self._cfg: Any = ffi.new("fsmc_sim_ctrl_cfg_t *")  # only its estimator member is read
-        fill_estimator(clib, self._cfg.est, estimator, float(dt))
+        self._cfg: Any = ffi.new("fsmc_sim_ctrl_cfg_t *")  # only dt and est are read
+        self._cfg.dt = float(dt)
+        fill_estimator(clib, self._cfg.est, estimator)
         self._state: Any = ffi.new("fsmc_est_t *")
         self._out: Any = ffi.new("fsmc_est_out_t *")
         self._status = clib.enums["fsmc_status_t"]
-        code = int(clib.lib.fsmc_sim_est_init(self._state, self._cfg, float(dt)))
+        code = int(clib.lib.fsmc_sim_est_init(self._state, self._cfg))
         if code == self._status["err_config"]:
             raise ValueError("estimator rejected by the C runtime (fsmc_sim_est_init)")
         if code != self._status["ok"]:

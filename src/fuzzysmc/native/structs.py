@@ -17,11 +17,13 @@ from typing import Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from .layout import leaf_fields
 from .loader import CLib
 
 __all__ = [
     "CONTROLLER_DEFAULTS",
     "CONTROLLER_ENUMS",
+    "SHARED_FIELDS",
     "ControllerConfig",
     "FisLike",
     "code",
@@ -60,7 +62,8 @@ class FisLike(Protocol):
 
 
 #: Values of the controller fields a mapping may omit, by C field name (any kind); every other
-#: field of the kind's configuration struct is required, and ``dt`` is the batch's control period.
+#: leaf field of the kind's configuration struct is required but ``dt`` (the configuration's
+#: control period, :data:`SHARED_FIELDS`).
 CONTROLLER_DEFAULTS: dict[str, object] = {
     "sigma": 1.0,
     "d_hat": 0.0,
@@ -192,7 +195,9 @@ def fis_struct(clib: CLib, fis: object, what: str) -> Any:
 
 
 def controller_members(clib: CLib) -> dict[str, tuple[str, tuple[str, ...]]]:
-    """Controller kind -> (its member of ``fsmc_sim_ctrl_cfg_t``, that struct's field names).
+    """Controller kind -> (its member of ``fsmc_sim_ctrl_cfg_t``, that struct's leaf field names,
+    :func:`~fuzzysmc.native.layout.leaf_fields`: the nominal model's ``m_hat``... in place of
+    ``model``).
 
     The header's rule: the members following ``kind`` are one configuration per enumerator of
     ``fsmc_ctrl_kind_t``, in the enumerators' order (read here from the declarations)."""
@@ -202,65 +207,104 @@ def controller_members(clib: CLib) -> dict[str, tuple[str, tuple[str, ...]]]:
     if len(members) < len(kinds) or any(t.kind != "struct" for _, t in members[: len(kinds)]):
         raise ValueError("fsmc_sim_ctrl_cfg_t: expected one struct member per controller kind")
     return {
-        name: (member, tuple(n for n, _ in ctype.fields))
+        name: (member, tuple(leaf_fields(ffi, ctype)))
         for (name, _), (member, ctype) in zip(kinds, members, strict=False)
     }
 
 
+#: Fields of ``fsmc_sim_ctrl_cfg_t`` that replace the kinds' own (``pid.dt``, ``smc.phi``...):
+#: the control period [s] and the boundary layer [m/s], stated once per configuration.
+SHARED_FIELDS = ("dt", "phi")
+
+
+def _field(root: Any, path: tuple[str, ...]) -> tuple[Any, str]:
+    """The struct holding the leaf at ``path`` below ``root``, and the leaf's name."""
+    for name in path[:-1]:
+        root = getattr(root, name)
+    return root, path[-1]
+
+
+def _leaf_type(struct: Any, path: tuple[str, ...]) -> Any:
+    ct = struct
+    for name in path:
+        ct = dict(ct.fields)[name].type
+    return ct
+
+
+def _fill(
+    clib: CLib, target: Any, ctype: Any, cfg: Mapping[str, object], what: str
+) -> dict[str, Any]:
+    """Write the leaf fields of ``target`` (a cffi struct of type ``ctype``) from ``cfg`` by their
+    C names; :data:`SHARED_FIELDS` are skipped. Returns the FIS structs written (by field)."""
+    ffi, enums = clib.ffi, clib.enums
+    fis: dict[str, Any] = {}
+    for leaf, path in leaf_fields(ffi, ctype).items():
+        if leaf in SHARED_FIELDS:
+            continue
+        holder, name = _field(target, path)
+        lt = _leaf_type(ctype, path)
+        if lt.kind == "pointer" and lt.item.cname == "fsmc_fis_t":
+            value = cfg.get(leaf)
+            if value is not None:
+                fis[leaf] = fis_struct(clib, value, f"{what}.{leaf}")
+                setattr(holder, name, fis[leaf])
+        elif leaf in CONTROLLER_ENUMS:
+            value = cfg.get(leaf, CONTROLLER_DEFAULTS[leaf])
+            setattr(holder, name, code(value, enums[CONTROLLER_ENUMS[leaf]], f"{what}.{leaf}"))
+        elif lt.kind == "primitive" and lt.cname == "int32_t":  # a flag (feedforward)
+            setattr(holder, name, int(bool(cfg.get(leaf, CONTROLLER_DEFAULTS.get(leaf)))))
+        else:
+            default = CONTROLLER_DEFAULTS.get(leaf)
+            if leaf == "k" and cfg.get("gain") is not None:
+                default = 0.0  # the gain tuner gives k
+            assert default is None or isinstance(default, float)
+            setattr(holder, name, number(cfg, leaf, default, what=what))
+    return fis
+
+
 class ControllerConfig:
     """A ``fsmc_sim_ctrl_cfg_t`` (``.cfg``, a cffi pointer) and the FIS structs it points to,
-    kept alive together. ``dt`` [s] is the control period of the discrete-time controllers.
+    kept alive together. ``dt`` [s] is its one control period (``cfg.dt``, which replaces the
+    ``dt`` of PID, the baselines and the estimator).
 
     ``cfg`` holds ``kind`` (a name or value of ``fsmc_ctrl_kind_t``, default ``"smc"``), the
-    fields of that kind's configuration struct by their C names (numbers; the enumerated ones of
-    :data:`CONTROLLER_ENUMS` by name or value; FIS pointers as :class:`FisLike` or ``None``;
-    absent ones take :data:`CONTROLLER_DEFAULTS`, ``dt`` is ``dt``) and optionally ``phi``
-    [m/s], the boundary layer of the reaching metrics (NaN when absent)."""
+    leaf fields of that kind's configuration struct by their C names (numbers; the nominal
+    model's ``m_hat``, ``c_hat``, ... by theirs; the enumerated ones of :data:`CONTROLLER_ENUMS`
+    by name or value; FIS pointers as :class:`FisLike` or ``None``; absent ones take
+    :data:`CONTROLLER_DEFAULTS`) and ``phi`` [m/s], the one boundary layer (``cfg.phi``: the
+    SMC's and the integral SMC's, required for them, and the reaching metrics'; NaN when
+    absent)."""
 
     def __init__(self, clib: CLib, cfg: Mapping[str, object], dt: float) -> None:
         self.clib = clib
-        enums = clib.enums
-        kinds = enums["fsmc_ctrl_kind_t"]
+        kinds = clib.enums["fsmc_ctrl_kind_t"]
         c = clib.ffi.new("fsmc_sim_ctrl_cfg_t *")
         c.kind = kind = code(cfg.get("kind", "smc"), kinds, "controller.kind")
         name = next(n for n, v in kinds.items() if v == kind)
         member, fields = controller_members(clib)[name]
-        unknown = set(cfg) - {"kind", "phi", *fields} | ({"dt"} & set(cfg))
+        allowed = {"kind", "phi", *fields} - {"dt"}
+        unknown = set(cfg) - allowed
         if unknown:
             raise ValueError(f"controller: unknown keys {sorted(unknown)} for kind {name!r}")
-        self.fis: dict[str, Any] = {}
-        target = getattr(c, member)
-        for field in fields:
-            if field == "dt":
-                target.dt = dt
-            elif field in CONTROLLER_ENUMS:
-                value = cfg.get(field, CONTROLLER_DEFAULTS[field])
-                table = enums[CONTROLLER_ENUMS[field]]
-                setattr(target, field, code(value, table, f"controller.{field}"))
-            elif field in ("slope", "intercept", "gain"):
-                value = cfg.get(field)
-                if value is not None:
-                    self.fis[field] = fis_struct(clib, value, f"controller.{field}")
-                    setattr(target, field, self.fis[field])
-            elif field == "feedforward":
-                target.feedforward = int(bool(cfg.get(field, CONTROLLER_DEFAULTS[field])))
-            else:
-                default = CONTROLLER_DEFAULTS.get(field)
-                if field == "k" and cfg.get("gain") is not None:
-                    default = 0.0  # the gain tuner gives k
-                assert default is None or isinstance(default, float)
-                setattr(target, field, number(cfg, field, default))
-        c.phi = number(cfg, "phi") if cfg.get("phi") is not None else float("nan")
+        ctype = dict(clib.ffi.typeof("fsmc_sim_ctrl_cfg_t").fields)[member].type
+        self.fis: dict[str, Any] = _fill(clib, getattr(c, member), ctype, cfg, "controller")
+        c.dt = float(dt)
+        if "phi" in fields or cfg.get("phi") is not None:
+            c.phi = number(cfg, "phi")
+        else:
+            c.phi = float("nan")
         self.cfg: Any = c
 
-    def set_estimator(self, est: Mapping[str, object] | None, dt: float) -> None:
-        """Fill the batch's ``fsmc_est_cfg_t`` (:func:`fill_estimator`)."""
-        fill_estimator(self.clib, self.cfg.est, est, dt)
+    def set_estimator(self, est: Mapping[str, object] | None) -> None:
+        """Fill the batch's ``fsmc_est_cfg_t`` (:func:`fill_estimator`; its period is
+        ``cfg.dt``)."""
+        fill_estimator(self.clib, self.cfg.est, est)
 
 
-def fill_estimator(clib: CLib, e: Any, est: Mapping[str, object] | None, dt: float) -> None:
-    """Fill the ``fsmc_est_cfg_t`` ``e``: ``kind``, ``dt`` [s] and the parameters
-    :attr:`CLib.est_params` (absent ones are 0). ``None`` or kind ``"none"``: no estimator."""
+def fill_estimator(clib: CLib, e: Any, est: Mapping[str, object] | None) -> None:
+    """Fill the ``fsmc_est_cfg_t`` ``e``: ``kind`` and the parameters :attr:`CLib.est_params`
+    (its leaf fields but ``kind`` and ``dt``; absent ones are 0). ``None`` or kind ``"none"``: no
+    estimator. Its control period is the ``dt`` of the ``fsmc_sim_ctrl_cfg_t`` holding it."""
     if est is None:
         e.kind = clib.enums["fsmc_est_kind_t"]["none"]
         return
@@ -268,6 +312,7 @@ def fill_estimator(clib: CLib, e: Any, est: Mapping[str, object] | None, dt: flo
     if unknown:
         raise ValueError(f"estimator: unknown keys {sorted(unknown)}")
     e.kind = code(est.get("kind", "none"), clib.enums["fsmc_est_kind_t"], "estimator.kind")
-    e.dt = dt
+    paths = leaf_fields(clib.ffi, "fsmc_est_cfg_t")
     for name in clib.est_params:
-        setattr(e, name, number(est, name, 0.0, what="estimator"))
+        holder, leaf = _field(e, paths[name])
+        setattr(holder, leaf, number(est, name, 0.0, what="estimator"))

@@ -62,6 +62,7 @@ __all__ = [
     "ControllerSpec",
     "Kind",
     "apply_values",
+    "c_model",
     "current_values",
     "kind_of",
 ]
@@ -165,15 +166,15 @@ def _sigma(spec: ControllerSpec) -> float:
     return 1.0 if spec.error == "z_minus_zd" else -1.0
 
 
-def _model(spec: ControllerSpec) -> dict[str, object]:
-    nm = spec.nominal
+def c_model(nm: NominalModel) -> dict[str, float]:
+    """``nm`` as the fields of the runtime's ``fsmc_model_t`` (the one translation of
+    ``[controller.nominal]`` to C, used by every controller kind and the model EKF)."""
     return {
         "m_hat": nm.mass,
         "c_hat": nm.damping,
         "d_hat": nm.disturbance,
         "d_l_hat": nm.linear_damping,
         "net_weight_hat": nm.net_weight,
-        "phi": spec.phi,
     }
 
 
@@ -207,8 +208,9 @@ def _c_smc(spec: ControllerSpec) -> dict[str, object]:
     cfg: dict[str, object] = {
         "sigma": _sigma(spec),
         "lam": spec.lam,
+        "phi": spec.phi,
         "k": spec.k,
-        **_model(spec),
+        **c_model(spec.nominal),
         "switching": spec.switching,
         "gating": spec.gating,
     }
@@ -234,7 +236,14 @@ def _build_sta(spec: ControllerSpec, dt: float) -> Controller:
 
 def _c_sta(spec: ControllerSpec) -> dict[str, object]:
     p = KINDS["super_twisting"].params(spec)
-    return {"sigma": _sigma(spec), "lam": spec.lam, "k1": p.k1, "k2": p.k2, **_model(spec)}
+    return {
+        "sigma": _sigma(spec),
+        "lam": spec.lam,
+        "k1": p.k1,
+        "k2": p.k2,
+        **c_model(spec.nominal),
+        "phi": spec.phi,  # the reaching metrics' boundary layer
+    }
 
 
 def _build_ismc(spec: ControllerSpec, dt: float) -> Controller:
@@ -257,9 +266,10 @@ def _c_ismc(spec: ControllerSpec) -> dict[str, object]:
         "sigma": _sigma(spec),
         "lam": spec.lam,
         "k": spec.k,
+        "phi": spec.phi,
+        **c_model(spec.nominal),
         "switching": spec.switching,
         "initial": p.initial,
-        **_model(spec),
     }
 
 
@@ -269,7 +279,12 @@ def _build_cascaded(spec: ControllerSpec, dt: float) -> Controller:
 
 
 def _c_cascaded(spec: ControllerSpec) -> dict[str, object]:
-    return {"lam": spec.lam, **asdict(KINDS["cascaded"].params(spec)), **_model(spec)}
+    return {
+        **asdict(KINDS["cascaded"].params(spec)),
+        "lam": spec.lam,
+        **c_model(spec.nominal),
+        "phi": spec.phi,  # the reaching metrics' boundary layer
+    }
 
 
 # Suite starting gains: each hand-picked default keeps its design rule (suite.definition).
