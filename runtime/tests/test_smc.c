@@ -155,6 +155,8 @@ static void test_init_errors(void)
     BAD(cfg.lam = -FSMC_R(1.0), "negative lam");
     BAD(cfg.model.m_hat = FSMC_R(0.0), "m_hat 0");
     BAD(cfg.model.c_hat = (fsmc_real_t)NAN, "NaN c_hat");
+    BAD(cfg.model.d_l_hat = -FSMC_R(1.0), "negative d_l_hat");
+    BAD(cfg.model.net_weight_hat = (fsmc_real_t)INFINITY, "infinite net_weight_hat");
     BAD(cfg.k = -FSMC_R(1.0), "negative k");
     BAD(cfg.switching = 7, "unknown switching");
     BAD(cfg.gating = 3, "unknown gating");
@@ -360,6 +362,71 @@ static void test_pid(void)
     TU_CHECK(fsmc_pid_init(&p, &cfg) == FSMC_ERR_CONFIG, "pid rejects u_limit 0");
 }
 
+/* The nominal model: its one check, used by every configuration that holds one (the SMC, the
+ * baselines and the model EKF refuse the same models), and its force in closed form. */
+static void test_model(void)
+{
+    const fsmc_sim_ctrl_cfg_t ctrl = tu_paper_smc();
+    const fsmc_model_t good = ctrl.smc.model;
+    fsmc_model_t bad[7];
+    fsmc_model_t m = good;
+    int i;
+    for (i = 0; i < 7; ++i) {
+        bad[i] = good;
+    }
+    bad[0].m_hat = FSMC_R(0.0);
+    bad[1].m_hat = (fsmc_real_t)INFINITY;
+    bad[2].c_hat = -FSMC_R(1.0);
+    bad[3].d_hat = (fsmc_real_t)NAN;
+    bad[4].d_l_hat = -FSMC_R(0.5);
+    bad[5].net_weight_hat = (fsmc_real_t)NAN;
+    bad[6].d_l_hat = (fsmc_real_t)INFINITY;
+    TU_CHECK(fsmc_model_check(&good) == FSMC_OK, "the paper's model");
+    TU_CHECK(fsmc_model_check(0) == FSMC_ERR_NULL, "NULL model");
+    for (i = 0; i < 7; ++i) {
+        fsmc_sim_ctrl_cfg_t c = tu_paper_smc();
+        fsmc_sim_ctrl_state_t st;
+        fsmc_est_t est;
+        fsmc_est_cfg_t e;
+        memset(&e, 0, sizeof e);
+        e.kind = FSMC_EST_MODEL;
+        e.dt = FSMC_R(0.01);
+        e.accel_psd = e.bias_psd = FSMC_R(1e-3);
+        e.noise_std = e.init_std_w = e.init_std_x2 = FSMC_R(0.5);
+        e.model = good;
+        TU_CHECK(fsmc_est_init(&est, &e) == FSMC_OK, "model EKF with the paper's model");
+        e.model = bad[i];
+        TU_CHECK(fsmc_model_check(&bad[i]) == FSMC_ERR_CONFIG, "bad model %d", i);
+        TU_CHECK(fsmc_est_init(&est, &e) == FSMC_ERR_CONFIG, "model EKF: bad model %d", i);
+        c.smc.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "SMC: bad model %d", i);
+        c.kind = FSMC_CTRL_STSMC;
+        c.stsmc.sigma = c.stsmc.lam = c.stsmc.k1 = c.stsmc.k2 = FSMC_R(1.0);
+        c.stsmc.model = good;
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_OK, "STSMC with the paper's model");
+        c.stsmc.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "STSMC: bad model %d", i);
+        c.kind = FSMC_CTRL_ISMC;
+        c.ismc.sigma = c.ismc.lam = c.ismc.k = FSMC_R(1.0);
+        c.ismc.model = good;
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_OK, "ISMC with the paper's model");
+        c.ismc.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "ISMC: bad model %d", i);
+        c.kind = FSMC_CTRL_CASCADE;
+        c.cascade.kp_depth = c.cascade.kp_rate = c.cascade.rate_max = FSMC_R(1.0);
+        c.cascade.u_limit = c.cascade.lam = FSMC_R(1.0);
+        c.cascade.model = good;
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_OK, "cascade with the paper's model");
+        c.cascade.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "cascade: bad model %d", i);
+    }
+    /* F(w) = c w|w| + d_l w - (W - B): at w = -0.5, 250 (-0.25) + 10 (-0.5) - 4 = -71.5 N */
+    m.d_l_hat = FSMC_R(10.0);
+    m.net_weight_hat = FSMC_R(4.0);
+    TU_CLOSE(fsmc_model_force(&m, -FSMC_R(0.5)), -71.5, 4 * TU_EPS, 0.0);
+    TU_SAME(fsmc_model_force(&good, FSMC_R(0.3)), FSMC_R(250.0) * FSMC_R(0.3) * FSMC_R(0.3));
+}
+
 int main(void)
 {
     tu_table1(&g_slope, FSMC_R(2.0), FSMC_R(0.5), FSMC_R(0.1), FSMC_R(0.05), FSMC_CONJ_PRODUCT,
@@ -370,6 +437,7 @@ int main(void)
     test_sigma_invariance();
     test_tuners_and_gating();
     test_init_errors();
+    test_model();
     test_nonfinite();
     test_reaching_time();
     test_decay_on_surface();

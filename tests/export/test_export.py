@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import io
 import json
+import re
 import shutil
 import subprocess
 from dataclasses import replace
@@ -17,7 +18,8 @@ import pytest
 import fuzzysmc
 from fuzzysmc.design import design
 from fuzzysmc.export import ExportError, add_parser, c_identifier_problem, export_c, find_runtime
-from fuzzysmc.export_text import c_real
+from fuzzysmc import cbackend
+from fuzzysmc.export_text import MODEL_FIELDS, c_real
 from fuzzysmc.result import Result
 from fuzzysmc.scenario.vehicle import thruster_actuator
 from fuzzysmc.vehicles import load_vehicle
@@ -358,6 +360,27 @@ def test_files_and_manifest(tmp_path: Path) -> None:
     # the resolved scenario reads back to the same scenario
     again = fuzzysmc.load_scenario(tmp_path / "exp" / "scenario.toml")
     assert again.digest() == _scenario("paper_case1_fsmc_gain").digest()
+
+
+@pytest.mark.parametrize("case", ["fsmc_all", "pid"])
+def test_initializer_holds_every_field_of_the_kinds_configuration(
+    case: str, tmp_path: Path
+) -> None:
+    """The exported initializer is written from the kind's C configuration (the field list the
+    binding fills): every field appears once, the nominal model's inside ``.model``."""
+    base, overrides = CASES[case]
+    sc = _scenario(base, **overrides)
+    cfg = cbackend.controller_config(sc.controller, sc.simulation.dt)
+    export_c(sc, tmp_path / "exp", name="x")
+    text = (tmp_path / "exp" / "x_config.c").read_text()
+    body = text[text.index("_cfg = {") :]
+    for key in set(cfg) - {"kind"}:
+        assert len(re.findall(rf"\.{key} = ", body)) == 1, key
+    if cfg["kind"] == "pid":
+        assert f".dt = {c_real(sc.simulation.dt)}," in body and ".model" not in body
+    else:
+        model = body[body.index(".model = {") : body.index("    },")]
+        assert all(f".{k} = " in model for k in MODEL_FIELDS)
 
 
 def test_exact_literals(tmp_path: Path) -> None:

@@ -18,7 +18,9 @@ from fuzzysmc.native.cdef import CDEF_NAME, strip_function_bodies
 from fuzzysmc.native.layout import BOUNDARY_STRUCTS, check_layout
 from fuzzysmc.plan import resolve_backend, run_spec
 from fuzzysmc.reference import ReferenceKind
+from fuzzysmc.control.smc import NominalModel
 from fuzzysmc.scenario import ControllerSpec, EstimatorSpec
+from fuzzysmc.scenario.kinds import c_model
 from tests.c_runtime import in_ci, requires_c_runtime
 
 pytestmark = requires_c_runtime()
@@ -125,6 +127,39 @@ def test_estimator_numbers_keep_their_value(clib: native.CLib) -> None:
         ctrl.set_estimator({"kind": "kalman", "noise_std": "0.25"})
     with pytest.raises(ValueError, match="unknown keys"):
         ctrl.set_estimator({"kind": "kalman", "noise": 1.0})
+
+
+def test_the_nominal_model_is_declared_once_in_c(clib: native.CLib) -> None:
+    """One ``fsmc_model_t`` (fsmc/nominal.h), nested as ``model`` in every configuration that
+    uses a nominal model; its fields are the ones the kinds' configurations name."""
+    texts = "".join(h.read_text() for h in sorted(HEADERS.glob("*.h")))
+    assert len(re.findall(r"fsmc_real_t\s+m_hat;", texts)) == 1
+    assert len(re.findall(r"fsmc_real_t\s+net_weight_hat;", texts)) == 1
+    ffi = clib.ffi
+    model = tuple(name for name, _ in ffi.typeof("fsmc_model_t").fields)
+    assert model == tuple(c_model(NominalModel()))
+    for struct in ("smc", "stsmc", "ismc", "cascade", "est"):
+        fields = dict(ffi.typeof(f"fsmc_{struct}_cfg_t").fields)
+        assert fields["model"].type is ffi.typeof("fsmc_model_t"), struct
+        assert not set(model) & set(fields), struct
+
+
+def test_one_control_period_and_boundary_layer(clib: native.CLib) -> None:
+    """``dt`` and ``phi`` are written once, in ``fsmc_sim_ctrl_cfg_t``; the kinds' own fields stay
+    0; a prebuilt configuration of another period is refused by a batch."""
+    cfg = {"kind": "integral_smc", "lam": 0.2, "k": 20.0, "phi": 0.05, "m_hat": 50.0}
+    cfg["c_hat"] = 250.0
+    ctrl = native.ControllerConfig(clib, cfg, 0.01)
+    c = ctrl.cfg
+    assert (c.dt, c.phi, c.ismc.dt, c.ismc.phi) == (0.01, 0.05, 0.0, 0.0)
+    assert (c.ismc.model.m_hat, c.ismc.model.c_hat) == (50.0, 250.0)
+    with pytest.raises(ValueError, match="unknown keys"):
+        native.ControllerConfig(clib, {**cfg, "dt": 0.01}, 0.01)
+    with pytest.raises(ValueError, match=r"controller\.phi is required"):
+        native.ControllerConfig(clib, {k: v for k, v in cfg.items() if k != "phi"}, 0.01)
+    runs = native.make_runs(1, clib)
+    with pytest.raises(ValueError, match="control period is 0.01 s, the batch's dt 0.02 s"):
+        native.Batch(ctrl, runs, None, 10, 0.02, 1)
 
 
 def test_controller_phi_accepts_numpy_scalars(clib: native.CLib) -> None:
