@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import fuzzysmc
+from fuzzysmc import cbackend
 from fuzzysmc.design import design
 from fuzzysmc.export import ExportError, add_parser, c_identifier_problem, export_c, find_runtime
-from fuzzysmc import cbackend
 from fuzzysmc.export_text import MODEL_FIELDS, c_real
 from fuzzysmc.result import Result
 from fuzzysmc.scenario.vehicle import thruster_actuator

@@ -14,11 +14,11 @@ import pytest
 
 import fuzzysmc
 from fuzzysmc import cbackend, native
+from fuzzysmc.control.smc import NominalModel
 from fuzzysmc.native.cdef import CDEF_NAME, strip_function_bodies
 from fuzzysmc.native.layout import BOUNDARY_STRUCTS, check_layout
 from fuzzysmc.plan import resolve_backend, run_spec
 from fuzzysmc.reference import ReferenceKind
-from fuzzysmc.control.smc import NominalModel
 from fuzzysmc.scenario import ControllerSpec, EstimatorSpec
 from fuzzysmc.scenario.kinds import c_model
 from tests.c_runtime import in_ci, requires_c_runtime
