@@ -175,8 +175,9 @@ int64_t fsmc_sim_noise_needed(const fsmc_sim_cfg_t *cfg, int64_t hold_steps);
 fsmc_status_t fsmc_sim_run_check(const fsmc_sim_cfg_t *cfg, const fsmc_sim_run_t *run);
 
 /*
- * Run n_runs independent closed loops with the same controller configuration. All inputs are
- * validated first: on FSMC_ERR_CONFIG nothing is simulated and status[r] (if given) is
+ * Run n_runs independent closed loops with the same controller configuration, whose dt must equal
+ * cfg->dt (the one control period). All inputs are validated first: on FSMC_ERR_CONFIG nothing is
+ * simulated and status[r] (if given) is
  * FSMC_RUN_INVALID for each bad run and FSMC_RUN_OK for the others. Otherwise every run is
  * simulated and FSMC_OK is returned; a diverged run is not an error (status FSMC_RUN_DIVERGED).
  */
