@@ -88,19 +88,8 @@ CONTROLLER_ENUMS: dict[str, str] = {
     "initial": "fsmc_ismc_init_t",
 }
 
-_FIS_FIELDS = (
-    "lo",
-    "hi",
-    "mf",
-    "mf_open",
-    "n_terms",
-    "rules",
-    "rule_out",
-    "singletons",
-    "default",
-    "conjunction",
-    "defuzzifier",
-)
+#: The attributes read from a FIS description: those of :class:`FisLike`, in its order.
+_FIS_FIELDS = tuple(name for name, v in vars(FisLike).items() if isinstance(v, property))
 
 
 def code(value: object, table: Mapping[str, int], what: str) -> int:
