@@ -20,7 +20,7 @@ typedef fsmc_sim_ctrl_sig_t fsmc_sim_sig_;
 fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *cfg,
                                   fsmc_real_t *phi)
 {
-    const fsmc_real_t dt = cfg->dt; /* the one control period and boundary layer */
+    const fsmc_real_t dt = cfg->dt; /* s, the configuration's one control period */
     fsmc_status_t st;
     c->kind = cfg->kind;
     c->has_est = 0;
