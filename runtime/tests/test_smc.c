@@ -4,7 +4,14 @@
 
 static fsmc_fis_t g_slope, g_intercept, g_gain;
 
-static fsmc_smc_cfg_t paper_cfg(void) { return tu_paper_smc().smc; }
+/* The paper's SMC alone: the batch configuration's member, with its one boundary layer. */
+static fsmc_smc_cfg_t paper_cfg(void)
+{
+    const fsmc_sim_ctrl_cfg_t c = tu_paper_smc();
+    fsmc_smc_cfg_t g = c.smc;
+    g.phi = c.phi;
+    return g;
+}
 
 static void test_control_law(void)
 {
@@ -14,7 +21,7 @@ static void test_control_law(void)
     const fsmc_real_t z = FSMC_R(1.5), w = FSMC_R(0.3), zd = FSMC_R(4.0), zdd = FSMC_R(0.1),
                       zddd = FSMC_R(-0.02);
     double e, ed, s, ueq, usw;
-    cfg.d_hat = FSMC_R(3.0);
+    cfg.model.d_hat = FSMC_R(3.0);
     TU_CHECK(fsmc_smc_init(&c, &cfg) == FSMC_OK, "init");
     TU_CHECK(fsmc_smc_step(&c, FSMC_R(0.0), z, w, zd, zdd, zddd, &o) == FSMC_OK, "step");
     e = (double)z - (double)zd;
@@ -146,8 +153,10 @@ static void test_init_errors(void)
     BAD(cfg.sigma = FSMC_R(0.5), "sigma 0.5");
     BAD(cfg.phi = FSMC_R(0.0), "phi 0");
     BAD(cfg.lam = -FSMC_R(1.0), "negative lam");
-    BAD(cfg.m_hat = FSMC_R(0.0), "m_hat 0");
-    BAD(cfg.c_hat = (fsmc_real_t)NAN, "NaN c_hat");
+    BAD(cfg.model.m_hat = FSMC_R(0.0), "m_hat 0");
+    BAD(cfg.model.c_hat = (fsmc_real_t)NAN, "NaN c_hat");
+    BAD(cfg.model.d_l_hat = -FSMC_R(1.0), "negative d_l_hat");
+    BAD(cfg.model.net_weight_hat = (fsmc_real_t)INFINITY, "infinite net_weight_hat");
     BAD(cfg.k = -FSMC_R(1.0), "negative k");
     BAD(cfg.switching = 7, "unknown switching");
     BAD(cfg.gating = 3, "unknown gating");
@@ -222,8 +231,10 @@ static int64_t run_loop(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_run_t *r
 {
     fsmc_sim_cfg_t cfg;
     fsmc_sim_out_t out;
+    fsmc_sim_ctrl_cfg_t c = *ctrl;
     int64_t n_valid = 0;
     int32_t status = -1;
+    c.dt = dt; /* the controller runs at the simulation's period */
     memset(&out, 0, sizeof out);
     cfg.n_steps = n;
     cfg.dt = dt;
@@ -234,7 +245,7 @@ static int64_t run_loop(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_run_t *r
     out.metrics = m;
     out.status = &status;
     out.n_valid = &n_valid;
-    TU_CHECK(fsmc_sim_run(ctrl, &cfg, run, &out) == FSMC_OK, "sim ok");
+    TU_CHECK(fsmc_sim_run(&c, &cfg, run, &out) == FSMC_OK, "sim ok");
     TU_CHECK(status == FSMC_RUN_OK, "run ok");
     return n_valid;
 }
@@ -266,7 +277,7 @@ static void test_reaching_time(void)
             const int64_t n = (int64_t)(8.0 / dt + 0.5);
             const double w_max = lam * dz, a_max = K / m + lam * lam * dz;
             const double bound = dt + t_r * (2.0 * cs[ic] * w_max + m * lam) * a_max * dt / K;
-            ctrl.smc.c_hat = (fsmc_real_t)cs[ic];
+            ctrl.smc.model.c_hat = (fsmc_real_t)cs[ic];
             run.plant.damping = (fsmc_real_t)cs[ic];
             run_loop(&ctrl, &run, (fsmc_real_t)dt, n, g_s, g_z, &met);
             err[id] = (double)met.t_reach - t_r;
@@ -291,8 +302,8 @@ static void test_decay_on_surface(void)
     const int64_t n = 30000; /* 30 s */
     double rate_s, rate_e, expect_s;
     int64_t k0, k1;
-    ctrl.smc.phi = FSMC_R(0.5); /* K/(m phi) = 0.8 1/s */
-    ctrl.smc.c_hat = FSMC_R(0.0);
+    ctrl.phi = FSMC_R(0.5); /* K/(m phi) = 0.8 1/s */
+    ctrl.smc.model.c_hat = FSMC_R(0.0);
     run.plant.damping = FSMC_R(0.0);
     run_loop(&ctrl, &run, (fsmc_real_t)dt, n, g_s, g_z, &met);
     TU_CHECK(met.status == FSMC_METRIC_OK, "reached");
@@ -351,6 +362,71 @@ static void test_pid(void)
     TU_CHECK(fsmc_pid_init(&p, &cfg) == FSMC_ERR_CONFIG, "pid rejects u_limit 0");
 }
 
+/* The nominal model: its one check, used by every configuration that holds one (the SMC, the
+ * baselines and the model EKF refuse the same models), and its force in closed form. */
+static void test_model(void)
+{
+    const fsmc_sim_ctrl_cfg_t ctrl = tu_paper_smc();
+    const fsmc_model_t good = ctrl.smc.model;
+    fsmc_model_t bad[7];
+    fsmc_model_t m = good;
+    int i;
+    for (i = 0; i < 7; ++i) {
+        bad[i] = good;
+    }
+    bad[0].m_hat = FSMC_R(0.0);
+    bad[1].m_hat = (fsmc_real_t)INFINITY;
+    bad[2].c_hat = -FSMC_R(1.0);
+    bad[3].d_hat = (fsmc_real_t)NAN;
+    bad[4].d_l_hat = -FSMC_R(0.5);
+    bad[5].net_weight_hat = (fsmc_real_t)NAN;
+    bad[6].d_l_hat = (fsmc_real_t)INFINITY;
+    TU_CHECK(fsmc_model_check(&good) == FSMC_OK, "the paper's model");
+    TU_CHECK(fsmc_model_check(0) == FSMC_ERR_NULL, "NULL model");
+    for (i = 0; i < 7; ++i) {
+        fsmc_sim_ctrl_cfg_t c = tu_paper_smc();
+        fsmc_sim_ctrl_state_t st;
+        fsmc_est_t est;
+        fsmc_est_cfg_t e;
+        memset(&e, 0, sizeof e);
+        e.kind = FSMC_EST_MODEL;
+        e.dt = FSMC_R(0.01);
+        e.accel_psd = e.bias_psd = FSMC_R(1e-3);
+        e.noise_std = e.init_std_w = e.init_std_x2 = FSMC_R(0.5);
+        e.model = good;
+        TU_CHECK(fsmc_est_init(&est, &e) == FSMC_OK, "model EKF with the paper's model");
+        e.model = bad[i];
+        TU_CHECK(fsmc_model_check(&bad[i]) == FSMC_ERR_CONFIG, "bad model %d", i);
+        TU_CHECK(fsmc_est_init(&est, &e) == FSMC_ERR_CONFIG, "model EKF: bad model %d", i);
+        c.smc.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "SMC: bad model %d", i);
+        c.kind = FSMC_CTRL_STSMC;
+        c.stsmc.sigma = c.stsmc.lam = c.stsmc.k1 = c.stsmc.k2 = FSMC_R(1.0);
+        c.stsmc.model = good;
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_OK, "STSMC with the paper's model");
+        c.stsmc.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "STSMC: bad model %d", i);
+        c.kind = FSMC_CTRL_ISMC;
+        c.ismc.sigma = c.ismc.lam = c.ismc.k = FSMC_R(1.0);
+        c.ismc.model = good;
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_OK, "ISMC with the paper's model");
+        c.ismc.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "ISMC: bad model %d", i);
+        c.kind = FSMC_CTRL_CASCADE;
+        c.cascade.kp_depth = c.cascade.kp_rate = c.cascade.rate_max = FSMC_R(1.0);
+        c.cascade.u_limit = c.cascade.lam = FSMC_R(1.0);
+        c.cascade.model = good;
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_OK, "cascade with the paper's model");
+        c.cascade.model = bad[i];
+        TU_CHECK(fsmc_sim_ctrl_init(&st, &c) == FSMC_ERR_CONFIG, "cascade: bad model %d", i);
+    }
+    /* F(w) = c w|w| + d_l w - (W - B): at w = -0.5, 250 (-0.25) + 10 (-0.5) - 4 = -71.5 N */
+    m.d_l_hat = FSMC_R(10.0);
+    m.net_weight_hat = FSMC_R(4.0);
+    TU_CLOSE(fsmc_model_force(&m, -FSMC_R(0.5)), -71.5, 4 * TU_EPS, 0.0);
+    TU_SAME(fsmc_model_force(&good, FSMC_R(0.3)), FSMC_R(250.0) * FSMC_R(0.3) * FSMC_R(0.3));
+}
+
 int main(void)
 {
     tu_table1(&g_slope, FSMC_R(2.0), FSMC_R(0.5), FSMC_R(0.1), FSMC_R(0.05), FSMC_CONJ_PRODUCT,
@@ -361,6 +437,7 @@ int main(void)
     test_sigma_invariance();
     test_tuners_and_gating();
     test_init_errors();
+    test_model();
     test_nonfinite();
     test_reaching_time();
     test_decay_on_surface();
