@@ -82,7 +82,7 @@ function(fsmc_public_usage tgt)
   fsmc_configure_target(${tgt})
 endfunction()
 
-set(FSMC_CORE_SOURCES src/fis.c src/smc.c src/pid.c src/estimators.c src/baselines.c)
+set(FSMC_CORE_SOURCES src/fis.c src/smc.c src/pid.c src/estimators.c src/baselines.c src/thruster.c)
 set(FSMC_SIM_SOURCES src/sim_models.c src/sim_metrics.c src/sim_batch.c src/sim_abi.c)
 list(APPEND FSMC_SIM_SOURCES src/sim_ctrl.c src/sim_est.c) # incremental controller, estimator
 

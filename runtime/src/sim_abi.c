@@ -170,6 +170,17 @@
     X(fsmc_sim_run_t, drop_substep, int64_t) \
     X(fsmc_sim_run_t, drop_mass, fsmc_real_t) \
     X(fsmc_sim_run_t, drop_force, fsmc_real_t) \
+    X(fsmc_sim_run_t, curve, fsmc_curve_t) \
+    X(fsmc_sim_run_t, curve_count, fsmc_real_t) \
+    X(fsmc_sim_run_t, curve_v0, fsmc_real_t) \
+    X(fsmc_sim_run_t, curve_v1, fsmc_real_t) \
+    X(fsmc_sim_run_t, curve_v_alloc, fsmc_real_t) \
+    X(fsmc_sim_run_t, curve_blend, fsmc_real_t) \
+    X(fsmc_curve_t, n_cmd, int64_t) \
+    X(fsmc_curve_t, n_volt, int64_t) \
+    X(fsmc_curve_t, cmd, const fsmc_real_t *) \
+    X(fsmc_curve_t, volt, const fsmc_real_t *) \
+    X(fsmc_curve_t, thrust, const fsmc_real_t *) \
     X(fsmc_sim_metrics_t, t_reach, fsmc_real_t) \
     X(fsmc_sim_metrics_t, t_reach_nominal, fsmc_real_t) \
     X(fsmc_sim_metrics_t, t_band, fsmc_real_t) \
@@ -218,7 +229,7 @@
     X(fsmc_mf_t) X(fsmc_fis_t) X(fsmc_smc_cfg_t) X(fsmc_pid_cfg_t) X(fsmc_stsmc_cfg_t) \
     X(fsmc_ismc_cfg_t) X(fsmc_cascade_cfg_t) X(fsmc_est_cfg_t) X(fsmc_sim_ctrl_cfg_t) \
     X(fsmc_sim_cfg_t) X(fsmc_plant_t) X(fsmc_actuator_cfg_t) X(fsmc_dist_t) X(fsmc_ref_t) \
-    X(fsmc_sim_run_t) X(fsmc_sim_metrics_t) X(fsmc_sim_out_t) X(fsmc_sim_abi_t) \
+    X(fsmc_sim_run_t) X(fsmc_curve_t) X(fsmc_sim_metrics_t) X(fsmc_sim_out_t) X(fsmc_sim_abi_t) \
     X(fsmc_abi_field_t)
 
 /* The incremental controller (fsmc_sim_ctrl_init/step): the signals it returns, and its state,

@@ -114,6 +114,14 @@ fsmc_status_t fsmc_sim_run_check(const fsmc_sim_cfg_t *cfg, const fsmc_sim_run_t
             return FSMC_ERR_CONFIG;
         }
     }
+    if (run->curve.n_cmd < 0 ||
+        (run->curve.n_cmd > 0 &&
+         (run->curve.n_cmd < 2 || run->curve.n_volt < 1 || run->curve.cmd == 0 ||
+          run->curve.volt == 0 || run->curve.thrust == 0 || !(run->curve_count >= FSMC_R(1.0)) ||
+          !isfinite(run->curve_v0) || !isfinite(run->curve_v1) ||
+          !(run->curve_blend >= FSMC_R(0.0)) || isinf(run->curve_v_alloc)))) {
+        return FSMC_ERR_CONFIG;
+    }
     if (run->n_waves < 0 ||
         (run->n_waves > 0 && (run->wave_amp == 0 || run->wave_omega == 0 || run->wave_k == 0 ||
                               run->wave_phase == 0))) {
@@ -236,6 +244,14 @@ static void fsmc_sim_control_(fsmc_sim_state_ *st, const fsmc_sim_cfg_t *cfg,
     }
     if (run->n_map > 0) {
         p->u_t = fsmc_thrust_map(p->u_t, run->n_map, run->map_x, run->map_y);
+    }
+    if (run->curve.n_cmd > 0) { /* the allocation through the curve, at the supply voltage */
+        const fsmc_real_t v = run->curve_v0 + (run->curve_v1 - run->curve_v0) *
+                                                  ((fsmc_real_t)k / (fsmc_real_t)cfg->n_steps);
+        const fsmc_real_t v_alloc = isnan(run->curve_v_alloc) ? v : run->curve_v_alloc;
+        const fsmc_real_t c = fsmc_curve_command(&run->curve, p->u_t / run->curve_count, v_alloc,
+                                                 run->curve_blend);
+        p->u_t = run->curve_count * fsmc_curve_thrust(&run->curve, c, v);
     }
     p->u_a = (run->actuator.tau > FSMC_R(0.0)) ? st->x[2] : p->u_t;
     fsmc_sim_held_(run, j0, t_k, st->x[0], noise ? noise[j0 / run->hold_steps] : FSMC_R(0.0),

@@ -49,7 +49,21 @@ C_SUPPORTED: dict[type, frozenset[str]] = {
             "surface",
         }
     ),
-    Actuator: frozenset({"thrust_max", "rate_max", "tau", "deadband", "thrust_map"}),
+    Actuator: frozenset(
+        {
+            "thrust_max",
+            "rate_max",
+            "tau",
+            "deadband",
+            "thrust_map",
+            "curve",
+            "thrusters",
+            "supply_voltage",
+            "supply_voltage_end",
+            "allocation_voltage",
+            "curve_blend",
+        }
+    ),
     Disturbance: frozenset(
         {"sigma", "hold", "bias", "amplitude", "period", "phase", "bound", "waves", "current"}
     ),
@@ -161,6 +175,16 @@ def _realism(r: RunSpec, timing: Timing, with_estimator: bool, row: Any) -> dict
     if a.thrust_map is not None:
         parts["map_x"] = np.array([p[0] for p in a.thrust_map], dtype=np.float64)
         parts["map_y"] = np.array([p[1] for p in a.thrust_map], dtype=np.float64)
+    curve = a.thruster_curve
+    if curve is not None:
+        parts["curve_cmd"] = curve.commands
+        parts["curve_volt"] = curve.voltages
+        parts["curve_thrust"] = curve.thrust.reshape(-1)
+        row["curve_count"] = float(a.thrusters)
+        row["curve_v0"] = a.supply_voltage
+        row["curve_v1"] = a.voltage_end()
+        row["curve_v_alloc"] = a.allocation_voltage
+        row["curve_blend"] = a.curve_blend
     d = r.disturbance
     if d.waves is not None:
         comp = d.waves.components(r.seed)

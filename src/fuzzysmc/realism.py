@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from fuzzysmc.plants.actuator import apply_deadband, apply_thrust_map
+from fuzzysmc.plants.actuator import allocate_through_curve, apply_deadband, apply_thrust_map
 from fuzzysmc.plants.depth import Held
 from fuzzysmc.plants.sensors import DepthSensor, quantise
 from fuzzysmc.runspec import RunSpec, Timing
@@ -107,7 +107,27 @@ class RealismBatch:
         for table in dict.fromkeys(m for m in maps if m is not None):
             idx = np.array([i for i, m in enumerate(maps) if m == table], dtype=np.int64)
             self.map_groups.append((table, idx))
-        self.any_thruster = bool(np.any(self.deadband != 0.0)) or bool(self.map_groups)
+        acts = [r.actuator for r in runs]
+        self.curve_runs = np.array([i for i, a in enumerate(acts) if a.curve != "none"], np.int64)
+        self.n_steps = n_steps
+        if self.curve_runs.size:
+            names = {acts[i].curve for i in self.curve_runs}
+            if len(names) > 1:
+                raise ValueError(
+                    f"the runs of one batch use one thruster curve, got {sorted(names)}"
+                )
+            on = [acts[i] for i in self.curve_runs]
+            self.curve = on[0].thruster_curve
+            self.curve_count = np.array([float(a.thrusters) for a in on])
+            self.curve_v0 = np.array([a.supply_voltage for a in on])
+            self.curve_v1 = np.array([a.voltage_end() for a in on])
+            self.curve_va = np.array([a.allocation_voltage for a in on])
+            self.curve_blend = np.array([a.curve_blend for a in on])
+        self.any_thruster = (
+            bool(np.any(self.deadband != 0.0))
+            or bool(self.map_groups)
+            or bool(self.curve_runs.size)
+        )
 
         # Waves ---------------------------------------------------------------------------------------
         comps = [
@@ -205,20 +225,34 @@ class RealismBatch:
         y = xp.where(fresh, quantise(raw, self.sensor_q), y_prev)
         return Reading(y, fresh)
 
-    def thrust(self, u_s: FloatArray) -> FloatArray:
-        """Produced thrust (N): dead-band, then command-to-thrust map; ``u_s`` itself when neither."""
+    def thrust(self, u_s: FloatArray, k: int = 0) -> FloatArray:
+        """Produced thrust (N) at control step ``k``: dead-band, then command-to-thrust map, then
+        the allocation through the measured curve; ``u_s`` itself when none."""
         if not self.any_thruster:
             return u_s
         out = apply_deadband(u_s, self.deadband)
         if self.xp.scalar:  # one run: its map, if any
             for table, _ in self.map_groups:
                 out = apply_thrust_map(out, table)
+            if self.curve_runs.size:
+                out = float(self._curve(np.array([out], dtype=np.float64), k)[0])  # type: ignore[assignment]
             return out
-        if self.map_groups:
+        if self.map_groups or self.curve_runs.size:
             out = out.copy()
-            for table, idx in self.map_groups:
-                out[idx] = apply_thrust_map(out[idx], table)
+        for table, idx in self.map_groups:
+            out[idx] = apply_thrust_map(out[idx], table)
+        if self.curve_runs.size:
+            idx = self.curve_runs
+            out[idx] = self._curve(out[idx], k)
         return out
+
+    def _curve(self, u: FloatArray, k: int) -> FloatArray:
+        """The curve runs' produced thrust (N) for their thrust ``u`` at step ``k``: the supply
+        voltage ``v0 + (v1 - v0) k / n_steps`` (the C runtime's expression)."""
+        assert self.curve is not None
+        v = self.curve_v0 + (self.curve_v1 - self.curve_v0) * (k / self.n_steps)
+        va = np.where(np.isnan(self.curve_va), v, self.curve_va)
+        return allocate_through_curve(self.curve, u, self.curve_count, v, va, self.curve_blend)
 
     def wave_force(self, t: float, z: FloatArray) -> FloatArray:
         """``Σ_i amp_i exp(-k_i max(z, 0)) cos(ω_i t + ε_i)`` per run (N).

@@ -323,7 +323,7 @@ def simulate_runs(
                 u_in = xp.where(xp.isfinite(u_c), u_c, 0.0)
             u_s = rate_limit_saturate(u_in, u_prev, du_max, u_max) if limited else u_in
             u_prev = u_s
-            u_t = thrust(u_s) if thrust else u_s  # produced thrust (dead-band, map)
+            u_t = thrust(u_s, k) if thrust else u_s  # produced thrust (dead-band, map, curve)
             j0 = k * sub
             noise0 = sample(j0)
             if plant_parts or noise0 is not last_noise:  # else the last period's held parts

@@ -41,6 +41,10 @@ def test_shipped_vehicles_load_with_a_source_for_every_value() -> None:
                 continue
             if key == "thruster.voltage" and v.thruster.is_ideal:
                 continue
+            if key == "thruster.curve" and v.curve == "linear":  # optional: the default
+                continue
+            if key.startswith("battery.") and math.isnan(v.battery_voltage):  # optional
+                continue
             assert src.get(key, "").strip(), f"{name}: {key} has no source"
 
 

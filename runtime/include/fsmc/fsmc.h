@@ -13,5 +13,6 @@
 #include "fsmc/pid.h"
 #include "fsmc/estimators.h"
 #include "fsmc/baselines.h"
+#include "fsmc/thruster.h"
 
 #endif /* FSMC_FSMC_H */

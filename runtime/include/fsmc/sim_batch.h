@@ -13,6 +13,7 @@
 #include "fsmc/sim_metrics.h"
 #include "fsmc/sim_model.h"
 #include "fsmc/smc.h"
+#include "fsmc/thruster.h"
 #include "fsmc/types.h"
 
 #ifdef __cplusplus
@@ -97,6 +98,15 @@ typedef struct {
     int64_t drop_substep;
     fsmc_real_t drop_mass;            /* kg, added to m(t) */
     fsmc_real_t drop_force;           /* N, added to d */
+    /* thruster curve, after the dead-band and the map (curve.n_cmd = 0: none): the total thrust
+     * u is allocated to curve_count thrusters, c = fsmc_curve_command(u / count, v_alloc, blend),
+     * which produce count fsmc_curve_thrust(c, v(t_k)); v(t_k) = v0 + (v1 - v0) k / n_steps */
+    fsmc_curve_t curve;
+    fsmc_real_t curve_count;          /* thrusters sharing the vertical thrust (>= 1) */
+    fsmc_real_t curve_v0;             /* V, supply voltage at t = 0 */
+    fsmc_real_t curve_v1;             /* V, supply voltage at the end of the run */
+    fsmc_real_t curve_v_alloc;        /* V the allocation assumes; NaN: the supply voltage */
+    fsmc_real_t curve_blend;          /* N per thruster, the inverse's ramp through the band */
 } fsmc_sim_run_t;
 
 /* Logged signals (docs/architecture.md, simulator step 5), index into fsmc_sim_out_t.trace. */

@@ -39,8 +39,19 @@ __all__ = [
 Mode = Literal["full", "decimated", "metrics"]
 FloatArray = npt.NDArray[np.floating[Any]]
 
+_CURVE_KEYS = ("curve_cmd", "curve_volt", "curve_thrust")  # run.curve.cmd, .volt, .thrust
 REALISM_KEYS = frozenset(
-    {"sensor_noise", "map_x", "map_y", "wave_amp", "wave_omega", "wave_k", "wave_phase", "current"}
+    {
+        "sensor_noise",
+        "map_x",
+        "map_y",
+        "wave_amp",
+        "wave_omega",
+        "wave_k",
+        "wave_phase",
+        "current",
+        *_CURVE_KEYS,
+    }
 )
 """Per-run arrays of the realism extensions (pointer fields of ``fsmc_sim_run_t``)."""
 
@@ -50,7 +61,9 @@ _COUNTS = (  # count field of fsmc_sim_run_t -> the pointer fields it counts
     ("n_waves", ("wave_amp", "wave_omega", "wave_k", "wave_phase")),
     ("n_current", ("current",)),
 )
-_FILLED_HERE = frozenset({"noise", "n_noise", *(c for c, _ in _COUNTS)}) | REALISM_KEYS
+_FILLED_HERE = frozenset({"noise", "n_noise", "curve", *(c for c, _ in _COUNTS)}) | (
+    REALISM_KEYS - set(_CURVE_KEYS)
+)
 
 
 def make_runs(n_runs: int, lib: CLib | None = None) -> np.ndarray[Any, np.dtype[np.void]]:
@@ -82,6 +95,8 @@ def make_runs(n_runs: int, lib: CLib | None = None) -> np.ndarray[Any, np.dtype[
     runs["sensor_decimation"] = 1
     runs["current_hold"] = 1
     runs["drop_substep"] = -1
+    runs["curve_count"] = 1.0
+    runs["curve_v_alloc"] = nan
     return runs
 
 
@@ -113,8 +128,18 @@ def _attach(
             for key, values in parts.items():
                 a = _real(values, real)
                 held.append(a)
-                c_runs[key][r] = a.ctypes.data if a.shape[0] > 0 else 0
+                where = c_runs["curve"][key[6:]] if key in _CURVE_KEYS else c_runs[key]
+                where[r] = a.ctypes.data if a.shape[0] > 0 else 0
                 sizes[key] = int(a.shape[0])
+            if any(k in sizes for k in _CURVE_KEYS):
+                n_c, n_v = sizes.get("curve_cmd", 0), sizes.get("curve_volt", 0)
+                if n_c < 2 or n_v < 1 or sizes.get("curve_thrust", 0) != n_c * n_v:
+                    raise ValueError(
+                        f"realism[{r}]: curve_cmd (>= 2), curve_volt (>= 1) and curve_thrust "
+                        "(their product) go together"
+                    )
+                c_runs["curve"]["n_cmd"][r] = n_c
+                c_runs["curve"]["n_volt"][r] = n_v
             for count, keys in _COUNTS:
                 given = [k for k in keys if k in sizes]
                 if not given:
@@ -362,7 +387,9 @@ def run_batch(
         Per run (or None) a mapping of the pre-computed arrays of the realism extensions
         (:data:`REALISM_KEYS`): ``sensor_noise`` (m, one per sample), ``map_x``/``map_y``
         (thrust map breakpoints, N), ``wave_amp``/``wave_omega``/``wave_k``/``wave_phase``,
-        ``current`` (m/s, one per ``current_hold`` sub-steps).
+        ``current`` (m/s, one per ``current_hold`` sub-steps), ``curve_cmd``/``curve_volt``/
+        ``curve_thrust`` (a thruster curve's grid, ``fsmc_curve_t``; the run's ``curve_count``,
+        ``curve_v0``, ``curve_v1``, ``curve_v_alloc`` and ``curve_blend`` set by the caller).
 
     Returns
     -------

@@ -15,11 +15,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.plants.checks import finite, require
+from fuzzysmc.vehicles.curve import CURVES, ThrusterCurve, curve_by_name
 from fuzzysmc.xp import namespace
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["Actuator", "apply_deadband", "apply_thrust_map", "rate_limit_saturate"]
+__all__ = [
+    "CURVE_BLEND",
+    "Actuator",
+    "allocate_through_curve",
+    "apply_deadband",
+    "apply_thrust_map",
+    "rate_limit_saturate",
+]
+
+#: Default ramp of the curve's inverse through the dead-band (N per thruster, docs/assumptions.md).
+CURVE_BLEND = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,6 +55,23 @@ class Actuator:
         non-decreasing ``T``; linear in between, constant beyond the ends (``numpy.interp``). Models a
         thruster whose real curve differs from the one the allocation assumes, e.g. weaker reverse
         thrust. ``None`` for the identity.
+    curve
+        ``"none"``, or a measured thruster curve (``"t200"``, :mod:`fuzzysmc.vehicles.curve`): the
+        total thrust ``u`` is allocated to ``thrusters`` identical thrusters through the curve's
+        inverse at ``allocation_voltage`` and they produce the curve's thrust at the supply voltage
+        of the moment (after the dead-band and map, which it excludes).
+    thrusters
+        Number of thrusters sharing the thrust (>= 1; with a curve).
+    supply_voltage
+        Supply voltage at ``t = 0`` (V, within the curve's measured range).
+    supply_voltage_end
+        Supply voltage at the end of the run (V), linear in between (a battery's sag over a dive);
+        ``nan``: constant.
+    allocation_voltage
+        The voltage the allocation's inverse assumes (V); ``nan``: the supply voltage of the moment
+        (an allocation that reads the battery voltage).
+    curve_blend
+        ``f_s`` (N per thruster, >= 0): the inverse ramps linearly through the dead-band below it.
 
     Examples
     --------
@@ -58,6 +86,12 @@ class Actuator:
     tau: float = 0.0
     deadband: float = 0.0  # N
     thrust_map: tuple[tuple[float, float], ...] | None = None
+    curve: str = "none"
+    thrusters: int = 1
+    supply_voltage: float = math.nan  # V
+    supply_voltage_end: float = math.nan  # V
+    allocation_voltage: float = math.nan  # V
+    curve_blend: float = CURVE_BLEND  # N per thruster
 
     def __post_init__(self) -> None:
         own = "Actuator"
@@ -73,6 +107,39 @@ class Actuator:
                 ok = finite(x) and finite(y) and x > prev
                 require(own, f"thrust_map[{i}]", (x, y), ok, "finite, x increasing")
                 prev = x
+        self._check_curve()
+
+    def _check_curve(self) -> None:
+        own = "Actuator"
+        names = ("none", *CURVES)
+        require(own, "curve", self.curve, self.curve in names, f"one of {', '.join(names)}")
+        n = self.thrusters
+        ok = isinstance(n, int) and not isinstance(n, bool) and n >= 1
+        require(own, "thrusters", n, ok, "an integer >= 1")
+        b = self.curve_blend
+        require(own, "curve_blend", b, finite(b) and b >= 0.0, "finite and >= 0 (N)")
+        if self.curve == "none":
+            return
+        lo, hi = curve_by_name(self.curve).voltage_range
+        within = f"within the curve's measured {lo:g}-{hi:g} V"
+        v0 = self.supply_voltage
+        require(own, "supply_voltage", v0, finite(v0) and lo <= v0 <= hi, within)
+        for name in ("supply_voltage_end", "allocation_voltage"):
+            v = getattr(self, name)
+            ok = math.isnan(v) or (finite(v) and lo <= v <= hi)
+            require(own, name, v, ok, within + " (nan: see the docs)")
+        off = self.deadband == 0.0 and self.thrust_map is None
+        require(own, "curve", self.curve, off, "no deadband and no thrust_map (it has its own)")
+
+    @property
+    def thruster_curve(self) -> ThrusterCurve | None:
+        """The measured curve, or ``None``."""
+        return None if self.curve == "none" else curve_by_name(self.curve)
+
+    def voltage_end(self) -> float:
+        """Supply voltage at the end of the run (V): ``supply_voltage_end``, or the start's."""
+        v1 = self.supply_voltage_end
+        return self.supply_voltage if math.isnan(v1) else v1
 
     @property
     def is_ideal(self) -> bool:
@@ -86,15 +153,42 @@ class Actuator:
 
     @property
     def has_thruster_curve(self) -> bool:
-        """True when a dead-band or a command-to-thrust map is configured."""
-        return self.deadband != 0.0 or self.thrust_map is not None
+        """True when a dead-band, a command-to-thrust map or a measured curve is configured."""
+        return self.deadband != 0.0 or self.thrust_map is not None or self.curve != "none"
 
     def thrust(self, u_s: FloatArray) -> FloatArray:
         """Produced thrust (N, before the lag) for saturated commands ``u_s`` (N): dead-band, then map."""
         out = apply_deadband(u_s, np.full(np.shape(u_s), self.deadband))
         if self.thrust_map is not None:
             out = apply_thrust_map(out, self.thrust_map)
+        curve = self.thruster_curve
+        if curve is not None:  # at the starting voltage
+            v = self.supply_voltage
+            va = v if math.isnan(self.allocation_voltage) else self.allocation_voltage
+            out = allocate_through_curve(
+                curve, np.asarray(out, dtype=np.float64), self.thrusters, v, va, self.curve_blend
+            )
         return out
+
+
+def allocate_through_curve(
+    curve: ThrusterCurve,
+    u: FloatArray,
+    count: float | FloatArray,
+    voltage: FloatArray | float,
+    allocation_voltage: FloatArray | float,
+    blend: float | FloatArray,
+) -> FloatArray:
+    """Total thrust (N) that ``count`` thrusters produce when ``u`` (N) is allocated to them.
+
+    ``c = curve.command(u / count, allocation_voltage, blend)``, then
+    ``count * curve.thrust_at(c, voltage)``: the identity (``voltage == allocation_voltage``)
+    within the thrust limits except inside the blend, where it gives less (``docs/vehicles.md``).
+    The C runtime's batch does the same with ``fsmc_curve_command`` and ``fsmc_curve_thrust``.
+    """
+    c = curve.command(u / count, allocation_voltage, blend)
+    out: FloatArray = count * curve.thrust_at(c, voltage)
+    return out
 
 
 def rate_limit_saturate(

@@ -18,6 +18,7 @@ from fuzzysmc.plants.current import Current
 from fuzzysmc.plants.depth import PayloadDrop
 from fuzzysmc.plants.waves import Waves
 from fuzzysmc.scenario.specs import CONTROLLER_KINDS
+from fuzzysmc.vehicles.curve import CURVES
 
 __all__ = [
     "ACTUATOR_FIELDS",
@@ -192,7 +193,14 @@ def read_section(
     r.expect(*spec)
     kw = {name: fn(r, name, getattr(default, name)) for name, fn in spec.items() if r.has(name)}
     r.finish()
-    return replace(default, **kw)  # type: ignore[type-var]
+    try:
+        return replace(default, **kw)  # type: ignore[type-var]
+    except ValueError as exc:  # a cross-key rule of the value type: "Cls.key must be ..."
+        own = f"{cls.__name__}."
+        text = str(exc)
+        key, _, rest = text[len(own) :].partition(" ") if text.startswith(own) else ("", "", text)
+        r.fail(key if key in spec else next(iter(kw), "?"), rest)
+        return default
 
 
 @dataclass(frozen=True)
@@ -444,6 +452,35 @@ ACTUATOR_FIELDS: dict[str, Field] = {
         "piecewise-linear map [[command, thrust], ...] from command to produced thrust",
         "array",
         "N",
+    ),
+    "curve": _choice(
+        "measured thruster curve the total thrust is allocated through (none: the map above)",
+        ("none", "vehicle", *CURVES),
+    ),
+    "thrusters": _int("thrusters sharing the vertical thrust (with a curve)", 1, 64),
+    "supply_voltage": _num(
+        "supply voltage at t = 0 (with a curve); a vehicle gives its battery's nominal",
+        "V",
+        lo=0.0,
+        lo_open=True,
+        allow_nan=True,
+    ),
+    "supply_voltage_end": _num(
+        "supply voltage at the end of the run, linear in between (battery sag); nan: constant",
+        "V",
+        lo=0.0,
+        lo_open=True,
+        allow_nan=True,
+    ),
+    "allocation_voltage": _num(
+        "voltage the allocation's inverse of the curve assumes; nan: the supply voltage",
+        "V",
+        lo=0.0,
+        lo_open=True,
+        allow_nan=True,
+    ),
+    "curve_blend": _nonneg(
+        "N", "per thruster: below it the curve's inverse ramps through the dead-band"
     ),
 }
 DISTURBANCE_FIELDS: dict[str, Field] = {

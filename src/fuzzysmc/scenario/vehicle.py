@@ -14,6 +14,10 @@ A shipped vehicle (``fuzzysmc list``) or a vehicle file fills, before the scenar
 * ``[controller.nominal]``: the same ``mass``, ``damping``, ``linear_damping`` and ``net_weight``
   (the controller knows the vehicle's model).
 
+With ``[actuator] curve = "vehicle"`` (or a curve's name, ``"t200"``) the thrusters are the
+vehicle's measured curve instead: ``thrusters = n`` and ``supply_voltage`` = the battery's nominal
+voltage, no ``thrust_map`` (``fuzzysmc.plants.actuator.Actuator``, ``docs/vehicles.md``).
+
 Every key the scenario itself gives (or ``--set`` gives) overrides the vehicle's value. An ideal
 thruster (the ``paper`` vehicle) leaves the actuator ideal.
 
@@ -116,7 +120,32 @@ def with_vehicle(data: Mapping[str, Any], problems: list[str]) -> Mapping[str, A
         return data
     rest = {k: v for k, v in data.items() if k not in ("vehicle", WATER_KEY)}
     v = _vehicle(data, problems)
-    return rest if v is None else _merge(vehicle_tables(v), rest)
+    if v is None:
+        return rest
+    tables = vehicle_tables(v)
+    act = rest.get("actuator")
+    curve = act.get("curve") if isinstance(act, Mapping) else None
+    if curve not in (None, "none"):
+        tables["actuator"] = _curve_actuator(v, curve, problems)
+        if curve == "vehicle" and v.curve != "linear":
+            rest = _merge(rest, {"actuator": {"curve": v.curve}})
+    return _merge(tables, rest)
+
+
+def _curve_actuator(v: Vehicle, curve: Any, problems: list[str]) -> dict[str, Any]:
+    """The ``[actuator]`` table of vehicle ``v`` flying a measured curve: its thruster count and
+    battery voltage, no linear map (the curve has its own dead-band and limits)."""
+    out = {k: x for k, x in thruster_actuator(v).items() if k not in ("thrust_map",)}
+    if curve == "vehicle" and v.curve == "linear":
+        problems.append(
+            f"actuator.curve: 'vehicle' asks for the vehicle's measured thruster curve, but "
+            f"{v.name} has none (thruster.curve = 'linear')"
+        )
+        return thruster_actuator(v)
+    out["thrusters"] = v.n_thrusters
+    if not math.isnan(v.battery_voltage):
+        out["supply_voltage"] = v.battery_voltage
+    return out
 
 
 def _vehicle(data: Mapping[str, Any], problems: list[str]) -> Vehicle | None:

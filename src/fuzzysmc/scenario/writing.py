@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict
 from typing import Any
 
+from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.scenario.kinds import KINDS, TUNERS, ControllerSpec
 from fuzzysmc.scenario.specs import TunerSpec
 
@@ -19,12 +21,24 @@ OFF_WHEN = {
     "linear_damping": 0.0,
     "net_weight": 0.0,
     "surface": False,
+    "curve": "none",
+    "thrusters": 1,
+    "supply_voltage": math.nan,
+    "supply_voltage_end": math.nan,
+    "allocation_voltage": math.nan,
+    "curve_blend": CURVE_BLEND,
 }
+
+
+def _same(v: Any, off: Any) -> bool:
+    if isinstance(off, float) and math.isnan(off):
+        return isinstance(v, float) and math.isnan(v)
+    return bool(v == off)
 
 
 def without_off(section: dict[str, Any]) -> dict[str, Any]:
     """Drop the realism keys that are off, so that older scenarios keep their form and digest."""
-    return {k: v for k, v in section.items() if not (k in OFF_WHEN and v == OFF_WHEN[k])}
+    return {k: v for k, v in section.items() if not (k in OFF_WHEN and _same(v, OFF_WHEN[k]))}
 
 
 def tuner_to_dict(spec: TunerSpec) -> dict[str, Any]:

@@ -15,10 +15,13 @@ Keys: ``m``, ``m_a``, ``d_l``, ``d_q``, then either ``net_weight`` or the three
 ``W - B = m g - ρ g V`` is derived; the density's value may be ``"fresh"`` or ``"sea"``,
 :mod:`fuzzysmc.vehicles.water`), then ``thruster.count``, ``thruster.max_down``,
 ``thruster.max_up``, ``thruster.deadband``, ``thruster.voltage``, ``thruster.lag``,
-``thruster.rate_limit``. Each table has ``value``, ``unit`` (checked against the expected SI unit),
-``source`` and an optional ``note``. Omitted values take the defaults of the paper's ideal vehicle
-(0, one ideal thruster, no lag, no rate limit). Unknown keys, wrong units and non-physical or
-non-finite values are errors naming the key and the value (:class:`VehicleError`).
+``thruster.rate_limit``, ``thruster.curve`` (``"linear"``, the default: :class:`ThrustMap`; or a
+measured curve, ``"t200"``, :mod:`fuzzysmc.vehicles.curve`), ``battery.cells`` and
+``battery.voltage`` (the nominal supply voltage, V). Each table has ``value``, ``unit`` (checked
+against the expected SI unit), ``source`` and an optional ``note``. Omitted values take the
+defaults of the paper's ideal vehicle (0, one ideal thruster, no lag, no rate limit). Unknown
+keys, wrong units and non-physical or non-finite values are errors naming the key and the value
+(:class:`VehicleError`).
 
 A shipped vehicle may be known under an older name too (:data:`ALIASES`): ``remus100`` loads
 ``remus100_fossen``.
@@ -34,6 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from fuzzysmc import outfile
+from fuzzysmc.vehicles.curve import CURVES
 from fuzzysmc.vehicles.errors import VehicleError
 from fuzzysmc.vehicles.vehicle import ThrustMap, Vehicle, net_weight_from_volume
 from fuzzysmc.vehicles.water import water_density, water_text
@@ -66,13 +70,18 @@ UNITS: dict[str, tuple[str, ...]] = {
     "thruster.voltage": ("V",),
     "thruster.lag": ("s",),
     "thruster.rate_limit": ("N/s",),
+    "thruster.curve": ("1",),
+    "battery.cells": ("1",),
+    "battery.voltage": ("V",),
 }
+#: The values of ``thruster.curve``.
+CURVE_NAMES = ("linear", *CURVES)
 #: Older names of shipped vehicles → their file (the old name still loads, so that existing
 #: scenarios and commands keep working; ``fuzzysmc list --vehicles`` shows the alias).
 ALIASES: dict[str, str] = {"remus100": "remus100_fossen"}
 _ENTRY_KEYS = ("value", "unit", "source", "note")
 _TOP_KEYS = ("name", "description", "notes", "m", "m_a", "d_l", "d_q", "net_weight")
-_GROUPS = ("buoyancy", "thruster")
+_GROUPS = ("buoyancy", "thruster", "battery")
 
 
 def _norm_unit(u: str) -> str:
@@ -218,6 +227,11 @@ def _entry(
     if bad:
         return None
     value, unit, src = entry["value"], entry["unit"], entry["source"]
+    if key == "thruster.curve":  # a name, not a number (returned through sources)
+        if value not in CURVE_NAMES:
+            problems.append(f"{key}.value: expected one of {', '.join(CURVE_NAMES)}, got {value!r}")
+            return None
+        value = float(CURVE_NAMES.index(value))
     if key == "buoyancy.water_density":  # "fresh", "sea" or a number in the range of waters
         try:
             value = water_density(value, f"{key}.value")
@@ -292,6 +306,9 @@ def vehicle_from_dict(
     count = vals["thruster.count"]
     if count is not None and not float(count).is_integer():
         problems.append(f"thruster.count.value: must be an integer >= 1, got {count!r}")
+    cells = vals["battery.cells"]
+    if cells is not None and not (float(cells).is_integer() and cells >= 1):
+        problems.append(f"battery.cells.value: must be an integer >= 1, got {cells!r}")
     if problems:
         raise VehicleError(problems, source)
 
@@ -327,6 +344,9 @@ def vehicle_from_dict(
             thruster=thruster,
             lag=get("thruster.lag", 0.0),
             rate_limit=get("thruster.rate_limit", math.inf),
+            curve=CURVE_NAMES[int(get("thruster.curve", 0.0))],
+            battery_cells=int(get("battery.cells", 0.0)),
+            battery_voltage=get("battery.voltage", math.nan),
             displaced_volume=vol,
             water_density=rho,
             gravity=grav,
@@ -378,7 +398,16 @@ def vehicle_to_dict(vehicle: Vehicle, notes: str | None = None) -> dict[str, Any
     }
     if not math.isnan(t.voltage):
         thr["voltage"] = entry("thruster.voltage", t.voltage)
+    if vehicle.curve != "linear":
+        thr["curve"] = entry("thruster.curve", vehicle.curve)  # type: ignore[arg-type]
     out["thruster"] = thr
+    battery: dict[str, Any] = {}
+    if vehicle.battery_cells:
+        battery["cells"] = entry("battery.cells", vehicle.battery_cells)
+    if not math.isnan(vehicle.battery_voltage):
+        battery["voltage"] = entry("battery.voltage", vehicle.battery_voltage)
+    if battery:
+        out["battery"] = battery
     return out
 
 

@@ -190,6 +190,13 @@ class Vehicle:
         First-order thrust lag time constant (s), >= 0 (``0``: none).
     rate_limit
         Slew-rate limit of the total vertical thrust (N/s), > 0; ``inf`` for none.
+    curve
+        The thrusters' model: ``"linear"`` (:attr:`thruster`, what the shipped scenarios fly) or a
+        measured curve (``"t200"``, :mod:`fuzzysmc.vehicles.curve`), which a scenario opts into
+        with ``actuator.curve = "vehicle"``.
+    battery_cells, battery_voltage
+        The battery: lithium cells in series (``0``: not given) and the nominal voltage (V,
+        ``nan``: not given), the supply voltage of a measured curve by default.
     displaced_volume, water_density, gravity
         The inputs ``V`` (m³), ``ρ`` (kg/m³), ``g`` (m/s²) the net weight was derived from, or ``nan``
         when it was given directly.
@@ -210,6 +217,9 @@ class Vehicle:
     thruster: ThrustMap = field(default_factory=ThrustMap)
     lag: float = 0.0  # s
     rate_limit: float = math.inf  # N/s
+    curve: str = "linear"
+    battery_cells: int = 0
+    battery_voltage: float = math.nan  # V
     displaced_volume: float = math.nan  # m^3
     water_density: float = math.nan  # kg/m^3
     gravity: float = math.nan  # m/s^2
@@ -239,6 +249,14 @@ class Vehicle:
             p.append(f"thruster: must be a ThrustMap, got {type(self.thruster).__name__}")
         _finite_ge("thruster.lag", self.lag, 0.0, p)
         _positive("thruster.rate_limit", self.rate_limit, p, allow_inf=True)
+        bv = self.battery_voltage
+        if not (math.isnan(bv) or (math.isfinite(bv) and bv > 0.0)):
+            p.append(f"battery.voltage: must be finite and > 0 V, got {bv!r}")
+        if self.curve != "linear" and math.isnan(bv):
+            p.append(
+                f"battery.voltage: thruster.curve = {self.curve!r} needs the battery's nominal "
+                "voltage (V)"
+            )
         given = [
             not math.isnan(x) for x in (self.displaced_volume, self.water_density, self.gravity)
         ]
