@@ -5,6 +5,7 @@ Part of :mod:`fuzzysmc.export` (which documents the exported files and the demo'
 
 from __future__ import annotations
 
+import math
 from typing import Any, Literal
 
 import numpy as np
@@ -70,6 +71,38 @@ def _thruster_block(a: Any) -> str:
         head + f"static const long demo_n_map = {n}L; /* breakpoints of the thrust map */\n"
         f"static const fsmc_real_t demo_map_x[{n}] = {{{xs}}}; /* N, command */\n"
         f"static const fsmc_real_t demo_map_y[{n}] = {{{ys}}}; /* N, produced thrust */\n"
+    )
+
+
+def _curve_block(a: Any) -> str:
+    """The measured thruster curve of ``demo_actuator`` (``fsmc/thruster.h``), as data: the
+    allocation ``fsmc_curve_command`` and the thrusters ``fsmc_curve_thrust``, as the batch runs
+    them (``actuator.curve``; ``demo_curve.n_cmd = 0``: none)."""
+    curve = a.thruster_curve
+    if curve is None:
+        return (
+            "static const fsmc_curve_t demo_curve = {0, 0, 0, 0, 0}; /* no thruster curve */\n"
+            "static const fsmc_real_t demo_curve_count = FSMC_R(1.0), demo_curve_v0 = FSMC_R(0.0),"
+            " demo_curve_v1 = FSMC_R(0.0), demo_curve_v_alloc = FSMC_R(0.0), "
+            "demo_curve_blend = FSMC_R(0.0);\n"
+        )
+    nc, nv = curve.commands.size, curve.voltages.size
+    cmd = ", ".join(c_real(x) for x in curve.commands)
+    volt = ", ".join(c_real(x) for x in curve.voltages)
+    rows = ",\n    ".join(", ".join(c_real(x) for x in row) for row in curve.thrust)
+    va = "(fsmc_real_t)NAN" if math.isnan(a.allocation_voltage) else c_real(a.allocation_voltage)
+    return (
+        f"/* {c_comment(curve.source)}: one thruster's thrust (N) per command and voltage */\n"
+        f"static const fsmc_real_t demo_curve_cmd[{nc}] = {{{cmd}}};\n"
+        f"static const fsmc_real_t demo_curve_volt[{nv}] = {{{volt}}}; /* V */\n"
+        f"static const fsmc_real_t demo_curve_thrust[{nv * nc}] = {{\n    {rows}}};\n"
+        f"static const fsmc_curve_t demo_curve = {{{nc}, {nv}, demo_curve_cmd, demo_curve_volt, "
+        "demo_curve_thrust};\n"
+        f"static const fsmc_real_t demo_curve_count = {c_real(float(a.thrusters))}; /* thrusters */\n"
+        f"static const fsmc_real_t demo_curve_v0 = {c_real(a.supply_voltage)}; /* V at t = 0 */\n"
+        f"static const fsmc_real_t demo_curve_v1 = {c_real(a.voltage_end())}; /* V at the end */\n"
+        f"static const fsmc_real_t demo_curve_v_alloc = {va}; /* V; NaN: the supply voltage */\n"
+        f"static const fsmc_real_t demo_curve_blend = {c_real(a.curve_blend)}; /* N */\n"
     )
 
 
@@ -199,7 +232,7 @@ static const fsmc_real_t demo_z0 = {c_real(p.z0)};                   /* m */
 static const fsmc_real_t demo_w0 = {c_real(p.w0)};                   /* m/s */
 static const fsmc_real_t demo_depth_limit = {c_real(p.depth_limit)}; /* m */
 {_thruster_block(a)}static const long demo_n_steps = {timing.n_steps}L;  /* round(t_final / dt) */
-static const long demo_substeps = {timing.substeps}L; /* RK4 steps per control period */
+{_curve_block(a)}static const long demo_substeps = {timing.substeps}L; /* RK4 steps per control period */
 static const long demo_hold_steps = {hs}L; /* sub-steps per noise sample */
 static const long demo_n_noise = {noise_n}L;
 {noise_def}
@@ -235,6 +268,14 @@ int main(int argc, char **argv)
         }}
         if (demo_n_map > 0) {{
             u_t = fsmc_thrust_map(u_t, (int64_t)demo_n_map, demo_map_x, demo_map_y);
+        }}
+        if (demo_curve.n_cmd > 0) {{ /* the allocation through the thruster curve */
+            const fsmc_real_t v = demo_curve_v0 + (demo_curve_v1 - demo_curve_v0) *
+                                  ((fsmc_real_t)k / (fsmc_real_t)demo_n_steps);
+            const fsmc_real_t va = isnan(demo_curve_v_alloc) ? v : demo_curve_v_alloc;
+            const fsmc_real_t c = fsmc_curve_command(&demo_curve, u_t / demo_curve_count, va,
+                                                     demo_curve_blend);
+            u_t = demo_curve_count * fsmc_curve_thrust(&demo_curve, c, v);
         }}
         printf(DEMO_FMT "," DEMO_FMT "," DEMO_FMT "," DEMO_FMT "," DEMO_FMT "," DEMO_FMT
                "," DEMO_FMT "," DEMO_FMT "\\n",

@@ -541,3 +541,29 @@ def test_a_vehicle_scenario_exports_with_the_vehicles_thrust_map(
         replace(ref, actuator=replace(ref.actuator, thrust_map=None)), backend="python"
     )
     assert float(np.max(np.abs(ideal.traces["z"] - got["z"]))) > 1e-3
+
+
+@needs_cc
+def test_a_vehicle_on_its_t200_curve_exports_the_curve_and_matches_python(tmp_path: Path) -> None:
+    """``actuator.curve = "vehicle"``: the demo carries the T200 table as data and allocates
+    through ``fsmc_curve_command``/``fsmc_curve_thrust`` (with a sagging battery) exactly as the
+    Python reference does."""
+    sc = _designed(
+        tmp_path,
+        "smc",
+        **{
+            "actuator.curve": "vehicle",
+            "actuator.supply_voltage": 16.2,
+            "actuator.supply_voltage_end": 13.4,
+        },
+    )
+    assert sc.actuator.curve == "t200" and sc.actuator.thrust_map is None
+    export_c(sc, tmp_path / "exp", name="rov")
+    main = (tmp_path / "exp" / "main_rov.c").read_text()
+    assert "demo_curve_thrust[1206]" in main and "fsmc_curve_command" in main
+    code, got = _run_demo(_compile(tmp_path / "exp", "rov"))
+    py = fuzzysmc.simulate(sc, backend="python")
+    assert code == 0 and py.status == "ok"
+    _assert_matches(got, py)
+    linear = fuzzysmc.simulate(replace(sc, actuator=replace(sc.actuator, curve="none")))
+    assert not np.allclose(linear.traces["z"], py.traces["z"], rtol=1e-6)  # the curve mattered

@@ -14,6 +14,12 @@ clamped to ``[-1, 1]``. The dead-band is not compensated: a request inside it pr
 on the vehicle as in ``fuzzysmc run``, so that what flies is what was simulated (``fuzzysmc
 design`` sizes the boundary layer for the dead-band).
 
+With ``voltage`` (V) given and a vehicle whose ``thruster.curve`` is measured (``"t200"``), both
+directions go through that curve instead, as a scenario with ``actuator.curve = "vehicle"``
+simulates it: :func:`allocate` is the curve's inverse at ``voltage`` (the one statement,
+:meth:`fuzzysmc.vehicles.curve.ThrusterCurve.command`, smooth through the dead-band) and
+:func:`z_to_thrust` the curve at ``voltage``. Without ``voltage`` nothing changes.
+
 Assumed on the vehicle: ArduSub in MANUAL mode passes ``z`` linearly to the vertical thrusters
 (pilot gain 100 %, no input shaping), and forward thrust of the vertical T200s pushes down (the
 vehicle file's ``thruster.max_down`` note). ``docs/mavlink.md`` lists what to check.
@@ -24,7 +30,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.vehicles import Vehicle
+from fuzzysmc.vehicles.curve import ThrusterCurve, curve_by_name
 
 __all__ = [
     "allocate",
@@ -66,10 +74,18 @@ class ZCommand(NamedTuple):
     saturated: bool
 
 
-def z_to_thrust(vehicle: Vehicle, z: float) -> float:
+def _curve(vehicle: Vehicle, voltage: float | None) -> ThrusterCurve | None:
+    """The vehicle's measured curve when a supply voltage is given, else ``None``."""
+    if voltage is None or vehicle.curve == "linear":
+        return None
+    return curve_by_name(vehicle.curve)
+
+
+def z_to_thrust(vehicle: Vehicle, z: float, voltage: float | None = None) -> float:
     """Total vertical thrust (N, positive down) of ``vehicle`` for ``MANUAL_CONTROL.z``.
 
-    ``z`` is clamped to ``[0, 1000]``; ``c = (500 - z) / 500`` goes through the vehicle's thrust map.
+    ``z`` is clamped to ``[0, 1000]``; ``c = (500 - z) / 500`` goes through the vehicle's thrust map,
+    or through its measured curve at ``voltage`` (V) when given (the module docstring).
 
     Examples
     --------
@@ -80,15 +96,33 @@ def z_to_thrust(vehicle: Vehicle, z: float) -> float:
     """
     zc = min(max(float(z), Z_MIN), Z_MAX)
     c = (Z_NEUTRAL - zc) / Z_SPAN
+    curve = _curve(vehicle, voltage)
+    if curve is not None and voltage is not None:
+        return vehicle.n_thrusters * float(curve.thrust_at(c, voltage)) + 0.0
     return float(vehicle.thrust(c)) + 0.0  # + 0.0: no negative zero
 
 
-def allocate(vehicle: Vehicle, thrust: float) -> float:
+def _limits(vehicle: Vehicle, voltage: float | None) -> tuple[float, float]:
+    curve = _curve(vehicle, voltage)
+    if curve is None or voltage is None:
+        return vehicle.thrust_limits
+    lo, hi = curve.limits(voltage)
+    return vehicle.n_thrusters * float(lo), vehicle.n_thrusters * float(hi)
+
+
+def allocate(
+    vehicle: Vehicle, thrust: float, voltage: float | None = None, blend: float = CURVE_BLEND
+) -> float:
     """The normalised command ``c`` in ``[-1, 1]`` of a finite thrust request (N): ``u / D`` down,
-    ``u / U`` up, after saturation to the vehicle's limits (the module docstring).
+    ``u / U`` up, after saturation to the vehicle's limits (the module docstring); with
+    ``voltage`` (V), the inverse of the vehicle's measured curve (``blend``: N per thruster).
 
     Raises ``ValueError`` for a vehicle with ideal (unlimited) thrusters: they have no scale.
     """
+    curve = _curve(vehicle, voltage)
+    if curve is not None and voltage is not None:
+        n = vehicle.n_thrusters
+        return float(curve.command(float(thrust) / n, voltage, blend)) + 0.0
     lo, hi = vehicle.thrust_limits
     if math.isinf(hi) or math.isinf(lo):
         raise ValueError(f"vehicle {vehicle.name!r}: ideal thrusters have no MANUAL_CONTROL scale")
@@ -96,7 +130,7 @@ def allocate(vehicle: Vehicle, thrust: float) -> float:
     return u / hi if u >= 0.0 else u / -lo
 
 
-def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
+def thrust_to_z(vehicle: Vehicle, thrust: float, voltage: float | None = None) -> ZCommand:
     """The ``MANUAL_CONTROL.z`` of a total vertical ``thrust`` request (N, positive down).
 
     The request is saturated to the vehicle's limits (``Vehicle.thrust_limits``), allocated
@@ -114,11 +148,14 @@ def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
     (0, 1000, True)
     >>> thrust_to_z(v, 10.0)  # inside the dead-band (12.9 N down): no thrust
     ZCommand(z=476, thrust=0.0, saturated=False)
+    >>> cmd = thrust_to_z(v, 10.0, voltage=14.8)  # the T200 curve's inverse, to the step of z
+    >>> cmd.z, round(cmd.thrust, 2)
+    (415, 9.89)
     """
     if not math.isfinite(thrust):
         return ZCommand(Z_NEUTRAL, 0.0, False)
-    lo, hi = vehicle.thrust_limits
+    lo, hi = _limits(vehicle, voltage)
     saturated = thrust > hi or thrust < lo
-    z = int(round(Z_NEUTRAL - Z_SPAN * allocate(vehicle, thrust)))
+    z = int(round(Z_NEUTRAL - Z_SPAN * allocate(vehicle, thrust, voltage)))
     z = min(max(z, Z_MIN), Z_MAX)
-    return ZCommand(z, z_to_thrust(vehicle, z), saturated)
+    return ZCommand(z, z_to_thrust(vehicle, z, voltage), saturated)
