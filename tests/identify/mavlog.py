@@ -2,7 +2,8 @@
 
 The BlueROV2 Heavy flies the ``fuzzysmc excite`` manoeuvre, armed in MANUAL after 5 s disarmed at
 rest, its four vertical motors driven by the manoeuvre's command (µs through the vectored_6dof
-signs); the battery sags linearly; the thrust acts ``delay`` s after it is logged; the external
+signs) through the vehicle's thrusters (its measured curve when it has one, at the battery's
+voltage); the battery sags linearly; the thrust acts ``delay`` s after it is logged; the external
 barometer samples the depth at 10 Hz, 37 ms after the motor outputs, with white pressure noise.
 """
 
@@ -20,6 +21,7 @@ from fuzzysmc.identify import excite
 from fuzzysmc.identify.autopilot_log import default_servos
 from fuzzysmc.plants.heave import HeaveParams, simulate_zoh
 from fuzzysmc.vehicles import Vehicle
+from fuzzysmc.vehicles.curve import curve_by_name
 from fuzzysmc.vehicles.water import STANDARD_GRAVITY, WATER_DENSITIES
 
 P_ATM = 101325.0  # Pa
@@ -49,7 +51,10 @@ def fly(v: Vehicle, delay: float, noise_m: float = 0.01, seed: int = 0) -> Fligh
     volt = 15.6 - 0.6 * t_volt / t_volt[-1]
     held_v = volt[np.clip(np.searchsorted(t_volt, t_servo, side="right") - 1, 0, None)]
     c_q = (pwm - 1500.0) / 400.0 * np.asarray(signs)[None, :]
-    thrust = v.thruster.thrust(c_q).sum(axis=1) * (held_v / v.thruster.voltage) ** 1.2
+    if v.curve != "linear":  # the vehicle's measured curve at the battery's voltage
+        thrust = curve_by_name(v.curve).thrust_at(c_q, held_v[:, None]).sum(axis=1)
+    else:
+        thrust = v.thruster.thrust(c_q).sum(axis=1) * (held_v / v.thruster.voltage) ** 1.2
     t_fine = np.arange(0.0, t_servo[-1] + 0.1, 0.005)
     j = np.searchsorted(t_servo + delay, t_fine, side="right") - 1
     u_fine = np.where(j >= 0, thrust[np.clip(j, 0, None)], 0.0)

@@ -171,3 +171,17 @@ def test_actuator_refuses_a_voltage_outside_the_data() -> None:
         Actuator(curve="t200", supply_voltage=14.8, deadband=1.0)
     a = Actuator(curve="t200", supply_voltage=14.8, thrusters=4)
     assert math.isclose(float(a.thrust(np.array([1e9]))[0]), 4 * float(t200().limits(14.8)[1]))
+
+
+def test_mavlink_mapping_allocates_through_the_curve_with_a_voltage() -> None:
+    from fuzzysmc.mavlink.mapping import thrust_to_z, z_to_thrust
+
+    v = load_vehicle("bluerov2_heavy")
+    step = 4 * float(t200().limits(14.8)[1]) / 500 * 1.5  # N of one z step, with margin
+    for u in (-120.0, -20.0, -3.0, 3.0, 20.0, 150.0):
+        cmd = thrust_to_z(v, u, voltage=14.8)
+        assert abs(cmd.thrust - u) <= step and not cmd.saturated
+        assert cmd.thrust == z_to_thrust(v, cmd.z, voltage=14.8)
+    assert thrust_to_z(v, 1e4, voltage=14.8).saturated
+    assert thrust_to_z(v, 20.0) == thrust_to_z(v, 20.0, voltage=None)  # the linear map as before
+    assert thrust_to_z(v, 20.0).thrust < thrust_to_z(v, 20.0, voltage=14.8).thrust

@@ -21,7 +21,10 @@ Pressure depth ``z = (p - p_0)/(ρ g)`` with ``p_0`` the median of the first fiv
 is relative to where the log starts, which changes only the fitted initial depth. Motor output
 ``µs`` → normalised command ``c_i = s_i (µs - 1500)/400`` (``s_i = +1`` when a higher output pushes
 the vehicle down), clamped to ``[-1, 1]``; total thrust ``Σ_i T(c_i) (V/V_map)^k`` with the vehicle's
-thrust map ``T`` measured at ``V_map`` and the logged battery voltage ``V``. The pilot input gives
+thrust map ``T`` measured at ``V_map`` and the logged battery voltage ``V`` (the exponent ``k``, 1.2
+by default, is an assumption, not a measurement); a vehicle with a measured thruster curve
+(``thruster.curve = "t200"``) uses ``Σ_i T(c_i, V)`` of that curve instead, at the logged voltage or
+else the battery's nominal (:mod:`fuzzysmc.vehicles.curve`). The pilot input gives
 ``c = -gain (z - 500)/500`` on every vertical thruster (ArduSub: ``z`` above 500 ascends; ``gain``
 is the pilot gain, ``JS_GAIN``). The thrust, held between its messages, is averaged over every
 depth sample interval (the segment's zero-order hold).
@@ -44,6 +47,7 @@ from fuzzysmc.identify.errors import IdentifyError
 from fuzzysmc.identify.log import HeaveLog, Segment
 from fuzzysmc.infile import describe_mode
 from fuzzysmc.limits import AUTOPILOT_LOG_BYTES_MAX
+from fuzzysmc.vehicles.curve import curve_by_name
 from fuzzysmc.vehicles.vehicle import Vehicle
 from fuzzysmc.vehicles.water import (
     STANDARD_GRAVITY,
@@ -329,7 +333,8 @@ def read_autopilot_log(
         ``ρ`` (kg/m³; default the vehicle's, else 1025 with a note) and ``g`` (m/s²) of the pressure
         depth.
     voltage_exponent
-        ``k`` of the thrust's voltage scaling ``(V/V_map)^k``.
+        ``k`` of the thrust's voltage scaling ``(V/V_map)^k`` (an assumption; not used for a
+        vehicle with a measured thruster curve, whose data give the voltage dependence).
     t_from, t_to
         Keep samples with ``t_from <= t <= t_to`` (s since boot).
     modes
@@ -394,6 +399,7 @@ def read_autopilot_log(
             raise IdentifyError([f"motor outputs {list(servos)} are not all logged"], src)
         cmd = np.clip((pwm - 1500.0) / 400.0 * np.asarray(signs), -1.0, 1.0)
         per = vehicle.thruster.thrust(cmd).sum(axis=1)
+        cmds = cmd
         notes.append(
             f"thrust from motor outputs {list(servos)} (signs {signs}) through the thrust map of "
             f"{vehicle.name!r}"
@@ -409,12 +415,23 @@ def read_autopilot_log(
         tu, zin = s.manual_z
         cmd1 = np.clip(-pilot_gain * (zin - 500.0) / 500.0, -1.0, 1.0)
         per = vehicle.thrust(cmd1)
+        cmds = np.repeat(cmd1[:, None], vehicle.n_thrusters, axis=1)
         notes.append(f"thrust from the pilot input (MANUAL_CONTROL z, gain {pilot_gain:g})")
     else:
         raise IdentifyError(
             [f"no {'thrust' if thrust_source == 'auto' else thrust_source} in the log"], src
         )
-    if s.voltage is not None:
+    if vehicle.curve != "linear":
+        curve = curve_by_name(vehicle.curve)
+        if s.voltage is not None:
+            volts = _hold(s.voltage[0], s.voltage[1], tu)
+            what = f"the logged battery voltage {float(volts.min()):.3g}-{float(volts.max()):.3g} V"
+        else:
+            volts = np.full(tu.shape, vehicle.battery_voltage)
+            what = f"the battery's nominal {vehicle.battery_voltage:g} V (no voltage logged)"
+        per = curve.thrust_at(cmds, volts[:, None]).sum(axis=1)
+        notes.append(f"thrust through the measured {curve.name} curve at {what}")
+    elif s.voltage is not None:
         volts = _hold(s.voltage[0], s.voltage[1], tu)
         per = per * (np.maximum(volts, 0.0) / v_map) ** voltage_exponent
         notes.append(
