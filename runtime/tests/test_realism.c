@@ -19,6 +19,30 @@ static void test_sensor(void)
              "q = 0: (z + bias) + noise, unquantised");
 }
 
+/* A measured curve (fsmc/thruster.h) on a 4 x 2 table with a dead-band, closed forms. */
+static void test_thruster_curve(void)
+{
+    static const fsmc_real_t cmd[4] = {FSMC_R(-1.0), FSMC_R(-0.1), FSMC_R(0.1), FSMC_R(1.0)};
+    static const fsmc_real_t volt[2] = {FSMC_R(10.0), FSMC_R(20.0)};
+    static const fsmc_real_t thrust[8] = {FSMC_R(-20.0), FSMC_R(0.0), FSMC_R(0.0), FSMC_R(30.0),
+                                          FSMC_R(-40.0), FSMC_R(0.0), FSMC_R(0.0), FSMC_R(60.0)};
+    const fsmc_curve_t cv = {4, 2, cmd, volt, thrust};
+    const fsmc_real_t nan = (fsmc_real_t)NAN;
+    TU_CLOSE(fsmc_curve_thrust(&cv, FSMC_R(0.55), FSMC_R(15.0)), 22.5, TOL, 0.0);
+    TU_CLOSE(fsmc_curve_thrust(&cv, FSMC_R(-0.55), FSMC_R(12.5)), -12.5, TOL, 0.0);
+    TU_CHECK(fsmc_curve_thrust(&cv, FSMC_R(0.05), FSMC_R(15.0)) == FSMC_R(0.0), "in the band");
+    TU_CLOSE(fsmc_curve_thrust(&cv, FSMC_R(2.0), FSMC_R(30.0)), 60.0, TOL, 0.0);
+    TU_CLOSE(fsmc_curve_command(&cv, FSMC_R(22.5), FSMC_R(15.0), FSMC_R(0.0)), 0.55, TOL, 0.0);
+    TU_CLOSE(fsmc_curve_command(&cv, FSMC_R(1.0), FSMC_R(15.0), FSMC_R(0.0)), 0.12, TOL, 0.0);
+    TU_CLOSE(fsmc_curve_command(&cv, FSMC_R(1.0), FSMC_R(15.0), FSMC_R(2.0)), 0.06, TOL, 0.0);
+    TU_CLOSE(fsmc_curve_command(&cv, FSMC_R(-100.0), FSMC_R(15.0), FSMC_R(0.5)), -1.0, TOL, 0.0);
+    TU_CHECK(fsmc_curve_command(&cv, FSMC_R(0.0), FSMC_R(15.0), FSMC_R(0.5)) == FSMC_R(0.0),
+             "zero thrust: neutral");
+    TU_CHECK(fsmc_curve_thrust(&cv, nan, FSMC_R(15.0)) != fsmc_curve_thrust(&cv, nan, FSMC_R(15.0)),
+             "NaN gives NaN");
+    TU_CHECK(fsmc_curve_thrust(0, FSMC_R(0.3), FSMC_R(15.0)) == FSMC_R(0.3), "no curve: identity");
+}
+
 static void test_thruster(void)
 {
     const fsmc_real_t x[3] = {FSMC_R(-50.0), FSMC_R(0.0), FSMC_R(50.0)};
@@ -367,6 +391,7 @@ int main(void)
 {
     test_sensor();
     test_thruster();
+    test_thruster_curve();
     test_waves();
     test_estimators_ramp();
     test_estimator_exact_numbers();
