@@ -185,3 +185,30 @@ def test_mavlink_mapping_allocates_through_the_curve_with_a_voltage() -> None:
     assert thrust_to_z(v, 1e4, voltage=14.8).saturated
     assert thrust_to_z(v, 20.0) == thrust_to_z(v, 20.0, voltage=None)  # the linear map as before
     assert thrust_to_z(v, 20.0).thrust < thrust_to_z(v, 20.0, voltage=14.8).thrust
+
+
+def test_scenario_opts_in_and_bad_keys_are_named() -> None:
+    from fuzzysmc.scenario import ScenarioError, scenario_from_dict
+
+    base = {"name": "rov", "reference": {"kind": "step", "z_start": 0.0, "z_final": 2.0}}
+    off = scenario_from_dict({**base, "vehicle": "bluerov2_heavy"})
+    assert off.actuator.curve == "none" and off.actuator.thrust_map is not None  # the default
+    on = scenario_from_dict({**base, "vehicle": "bluerov2_heavy", "actuator": {"curve": "vehicle"}})
+    assert (on.actuator.curve, on.actuator.thrusters, on.actuator.supply_voltage) == (
+        "t200",
+        4,
+        14.8,
+    )
+    assert on.actuator.thrust_map is None
+    assert scenario_from_dict(on.to_dict()).digest() == on.digest()
+    for bad, key in (
+        ({"actuator": {"curve": "vehicle"}}, "actuator.curve"),
+        ({"actuator": {"curve": "t200"}}, "actuator.supply_voltage"),
+        ({"actuator": {"curve": "t200", "supply_voltage": 9.0}}, "actuator.supply_voltage"),
+        (
+            {"actuator": {"curve": "t200", "supply_voltage": 14.8, "supply_voltage_end": 30.0}},
+            "actuator.supply_voltage_end",
+        ),
+    ):
+        with pytest.raises(ScenarioError, match=key):
+            scenario_from_dict({**base, **bad})

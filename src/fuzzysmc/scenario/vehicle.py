@@ -111,6 +111,14 @@ def with_vehicle(data: Mapping[str, Any], problems: list[str]) -> Mapping[str, A
     returned without the key.
     """
     if "vehicle" not in data:
+        act = data.get("actuator")
+        if isinstance(act, Mapping) and act.get("curve") == "vehicle":
+            problems.append(
+                "actuator.curve: 'vehicle' needs `vehicle = ...` (a vehicle file that names its "
+                "thruster curve); without one, name the curve ('t200') and give supply_voltage"
+            )
+            rest = {k: v for k, v in act.items() if k != "curve"}
+            return {**data, "actuator": rest}
         if WATER_KEY in data:
             problems.append(
                 f"{WATER_KEY}: {data[WATER_KEY]!r} needs `vehicle = ...` (a vehicle with a displaced "
