@@ -28,6 +28,7 @@ import csv
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -59,6 +60,12 @@ def pwm_to_command(pwm_us: ArrayLike) -> FloatArray:
     """Normalised command ``(PWM - 1500)/400`` of pulse widths (µs)."""
     out: FloatArray = (np.asarray(pwm_us, dtype=np.float64) - PWM_NEUTRAL) / PWM_SPAN
     return out
+
+
+def _clamp(x: Any, lo: Any, hi: Any) -> Any:
+    """``min(max(x, lo), hi)`` elementwise (NaN kept), the C runtime's clamp; ``np.clip`` is the
+    same but slow on small arrays."""
+    return np.minimum(np.maximum(x, lo), hi)
 
 
 def _monotone(commands: FloatArray, row: FloatArray) -> FloatArray:
@@ -121,8 +128,8 @@ class ThrusterCurve:
         v = self.voltages
         if v.size == 1:
             return np.zeros(voltage.shape, dtype=np.int64), np.zeros(voltage.shape)
-        vv = np.clip(voltage, v[0], v[-1])
-        i = np.clip(np.searchsorted(v, vv, side="right") - 1, 0, v.size - 2)
+        vv = _clamp(voltage, v[0], v[-1])
+        i = _clamp(np.searchsorted(v, vv, side="right") - 1, 0, v.size - 2)
         a: FloatArray = (vv - v[i]) / (v[i + 1] - v[i])
         return i, a
 
@@ -132,8 +139,8 @@ class ThrusterCurve:
             np.asarray(command, dtype=np.float64), np.asarray(voltage, dtype=np.float64)
         )
         g = self.commands
-        cc = np.clip(c_in, g[0], g[-1])
-        j = np.clip(np.searchsorted(g, cc, side="right") - 1, 0, g.size - 2)
+        cc = _clamp(c_in, g[0], g[-1])
+        j = _clamp(np.searchsorted(g, cc, side="right") - 1, 0, g.size - 2)
         b = (cc - g[j]) / (g[j + 1] - g[j])
         i, a = self._volt(v_in)
         t = self.thrust
@@ -184,8 +191,8 @@ class ThrusterCurve:
         m = g.size
         rows = np.arange(f.size)
         # f > 0: first j with r_j >= f (j >= 1); f < 0: last j with r_j <= f (j <= m - 2)
-        jp = np.clip(np.sum(r < f[:, None], axis=1), 1, m - 1)
-        jn = np.clip(np.sum(r <= f[:, None], axis=1) - 1, 0, m - 2)
+        jp = _clamp(np.count_nonzero(r < f[:, None], axis=1), 1, m - 1)
+        jn = _clamp(np.count_nonzero(r <= f[:, None], axis=1) - 1, 0, m - 2)
         lo = np.where(f > 0.0, jp - 1, jn)
         r0, r1 = r[rows, lo], r[rows, lo + 1]
         den = r1 - r0
