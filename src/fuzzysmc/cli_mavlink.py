@@ -33,16 +33,19 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "mavlink",
         help="fly a scenario's depth controller on an ArduSub vehicle over MAVLink",
         description="Run the scenario's controller as a companion-computer depth controller: "
-        "depth from GLOBAL_POSITION_INT or VFR_HUD, MANUAL_CONTROL z at --rate, failsafes "
-        "(no plausible depth > 0.5 s, no heartbeat > 2 s, --max-depth, non-finite values, "
-        "Ctrl-C/SIGTERM -> neutral). Never arms nor changes mode unless asked. Contract: docs/mavlink.md.",
+        "a preflight (streams requested and measured, mode and arming confirmed, the pilot gain "
+        "read, depth from SCALED_PRESSURE2 zeroed at the start), then MANUAL_CONTROL z at --rate "
+        "while the vehicle is armed in MANUAL or STABILIZE, failsafes (no plausible depth > 0.5 s, "
+        "no heartbeat > 2 s, --max-depth, non-finite values, Ctrl-C/SIGTERM -> neutral). Never "
+        "arms nor changes mode unless asked. Contract: docs/mavlink.md.",
         epilog="examples:\n"
         "  fuzzysmc design bluerov2_heavy --step 5 --out rov5.toml\n"
-        "  fuzzysmc mavlink-sim bluerov2_heavy --listen udpin:127.0.0.1:14660 &\n"
-        "  fuzzysmc mavlink rov5.toml --connect udpout:127.0.0.1:14660 --duration 60\n"
+        "  fuzzysmc mavlink-sim bluerov2_heavy --listen udpin:127.0.0.1:14660 --ekf-delay 2 &\n"
+        "  fuzzysmc mavlink rov5.toml --connect udpout:127.0.0.1:14660 --arm --duration 60\n"
         "  fuzzysmc mavlink rov5.toml --connect udpin:0.0.0.0:14550 --target 2 "
         "--max-depth 4 --log dive.csv\n"
-        "exit codes: 0 done, 2 usage, 3 failsafe stop, 130 SIGINT, 143 SIGTERM\n",
+        "exit codes: 0 done, 2 usage or refused by the preflight, 3 failsafe stop, 130 SIGINT, "
+        "143 SIGTERM\n",
         formatter_class=_formatter,
         parents=list(parents),
     )
@@ -77,12 +80,17 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="summary (metrics, events, counters) as JSON",
     )
     p.add_argument("--force", action="store_true", help=FORCE_HELP)
-    p.add_argument("--arm", action="store_true", help="arm the vehicle (never without this)")
+    p.add_argument(
+        "--arm",
+        action="store_true",
+        help="arm the vehicle, confirmed by its heartbeat, retried while it boots (never without "
+        "this; without it the bridge waits for the pilot to arm)",
+    )
     p.add_argument(
         "--set-mode",
         default=None,
         metavar="MODE",
-        help="set this flight mode first, e.g. MANUAL (never without this)",
+        help="set MANUAL or STABILIZE first, confirmed by the heartbeat (never without this)",
     )
     p.add_argument(
         "--max-depth",
@@ -116,9 +124,48 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     )
     p.add_argument(
         "--depth-source",
-        choices=("auto", "global_position_int", "vfr_hud"),
+        choices=("auto", "scaled_pressure2", "global_position_int", "vfr_hud"),
         default="auto",
-        help="depth message (default: the first to arrive)",
+        help="depth message: SCALED_PRESSURE2 zeroed at the start, GLOBAL_POSITION_INT.relative_alt "
+        "checked at the start, VFR_HUD.alt zeroed at the start (default auto: the pressure when it "
+        "comes at the rate, else relative_alt)",
+    )
+    p.add_argument(
+        "--start-depth",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="the vehicle's depth when the bridge starts: the pressure's zero, what relative_alt "
+        "must read (default: 0, at the surface)",
+    )
+    p.add_argument(
+        "--density",
+        type=float,
+        default=None,
+        metavar="KG/M3",
+        help="water density of the pressure depth (default: the vehicle file's)",
+    )
+    p.add_argument(
+        "--telemetry",
+        type=float,
+        default=10.0,
+        metavar="HZ",
+        help="rate requested for the depth streams, MAV_CMD_SET_MESSAGE_INTERVAL (default: 10)",
+    )
+    p.add_argument(
+        "--min-rate",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="refuse below this measured depth rate (default: the scenario's sensor.rate, else "
+        "--telemetry)",
+    )
+    p.add_argument(
+        "--measure",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="measurement window before control: rates, the pressure's zero (default: 5)",
     )
     p.add_argument(
         "--rate-source",
@@ -146,7 +193,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         type=float,
         default=30.0,
         metavar="S",
-        help="wait for the vehicle's heartbeat and first depth (default: 30)",
+        help="time each preflight step may take: heartbeat, mode, arming, first depth (default: 30)",
     )
     p.add_argument(
         "--speed",
@@ -202,7 +249,48 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="depth noise standard deviation (default: 0.01 m)",
     )
     p.add_argument(
-        "--rate", type=float, default=10.0, metavar="HZ", help="telemetry rate (default: 10)"
+        "--rate",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="default rate of the three depth streams (default: ArduSub's, GLOBAL_POSITION_INT "
+        "3 Hz, VFR_HUD 10 Hz, SCALED_PRESSURE2 2 Hz; the bridge requests its own)",
+    )
+    p.add_argument(
+        "--home-alt",
+        type=float,
+        default=584.0,
+        metavar="M",
+        help="altitude above sea level of the surface (default: 584, ArduSub SITL's home)",
+    )
+    p.add_argument(
+        "--origin-alt",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="altitude relative_alt is measured from (default: 0, as SITL reports it)",
+    )
+    p.add_argument("--vz-lag", type=float, default=0.3, metavar="S", help="vz lag (default: 0.3 s)")
+    p.add_argument(
+        "--vz-noise",
+        type=float,
+        default=0.02,
+        metavar="M/S",
+        help="vz noise standard deviation (default: 0.02 m/s)",
+    )
+    p.add_argument(
+        "--ekf-delay",
+        type=float,
+        default=18.0,
+        metavar="S",
+        help="EKF ready (arming allowed, altitudes set) this long after the start (default: 18)",
+    )
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="an autopilot parameter: JS_GAIN_DEFAULT (default 0.5), JS_THR_GAIN (default 1)",
     )
     p.add_argument(
         "--duration",
@@ -320,6 +408,14 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise CommandError(f"--depth-margin: must be finite and >= 0 m, got {args.depth_margin}")
     if args.target is not None and not math.isfinite(args.target):
         raise CommandError(f"--target: must be finite, got {args.target}")
+    if not math.isfinite(args.start_depth):
+        raise CommandError(f"--start-depth: must be finite, got {args.start_depth}")
+    if args.density is not None:
+        _finite_positive("--density", args.density)
+    _finite_positive("--telemetry", args.telemetry)
+    _finite_positive("--measure", args.measure)
+    if args.min_rate is not None and not (math.isfinite(args.min_rate) and args.min_rate >= 0):
+        raise CommandError(f"--min-rate: must be finite and >= 0, got {args.min_rate}")
     for option, path in (("--log", args.log), ("--json", args.json)):
         if path is not None:  # before the flight: a refusal comes first
             inputs = [args.scenario, *([args.vehicle] if args.vehicle else [])]
@@ -335,6 +431,10 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         )
     _check_thruster(sc, vehicle, err)
     stepper = _stepper(args.stepper, sc, dt)
+    min_rate = args.min_rate
+    if min_rate is None:
+        sensor_rate = sc.sensor.rate if sc.sensor is not None else math.nan
+        min_rate = sensor_rate if math.isfinite(sensor_rate) else args.telemetry
     opts = BridgeOptions(
         connect=args.connect,
         rate=args.rate,
@@ -342,6 +442,11 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         max_depth=args.max_depth,
         target=args.target,
         depth_source=args.depth_source,
+        start_depth=args.start_depth,
+        density=args.density,
+        telemetry=args.telemetry,
+        min_rate=min_rate,
+        measure=args.measure,
         rate_source=args.rate_source,
         arm=args.arm,
         set_mode=args.set_mode,
@@ -378,6 +483,10 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"  implausible samples rejected: {c['implausible_above_surface']} above the surface, "
         f"{c['implausible_depth_jump']} depth jumps, {c['implausible_rate']} rates\n"
     )
+    if res.rates:
+        gain = "unknown" if res.gain is None else f"{res.gain:g}"
+        rates = ", ".join(f"{k} {v:g} Hz" for k, v in res.rates.items())
+        out.write(f"  preflight: measured {rates}; throttle gain {gain}\n")
     fails = [f"{t:.2f} s {text}" for t, text in res.events if text.startswith("failsafe")]
     out.write(f"  failsafes: {'; '.join(fails) if fails else 'none'}\n")
     if metrics is not None:
@@ -400,6 +509,8 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             "saturated_periods": n_sat,
             "max_lateness": res.max_lateness,
             "counters": c,
+            "rates": res.rates,
+            "gain": res.gain,
             "events": [[t, text] for t, text in res.events],
             "metrics": None if metrics is None else metrics.to_dict(),
         }
@@ -409,18 +520,34 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def cmd_mavlink_sim(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc mavlink-sim``."""
-    from fuzzysmc.mavlink import SimOptions, parse_fault, run_sim
+    from fuzzysmc.mavlink import AutopilotOptions, SimOptions, parse_fault, run_sim
+    from fuzzysmc.mavlink.sim_autopilot import DEFAULT_PARAMS
 
     vehicle = _vehicle(args.vehicle)
     if args.log is not None:
         claim(args.log, force=args.force, inputs=[args.vehicle], option="--log")
     try:
         faults = tuple(parse_fault(f) for f in args.fault)
+        params = dict(DEFAULT_PARAMS)
+        for item in args.param:
+            name, sep, value = item.partition("=")
+            if not sep or name not in DEFAULT_PARAMS:
+                raise ValueError(f"--param {item!r}: expected NAME=VALUE with NAME one of "
+                                 f"{', '.join(DEFAULT_PARAMS)}")  # fmt: skip
+            try:
+                params[name] = float(value)
+            except ValueError:
+                raise ValueError(f"--param {item!r}: VALUE must be a number") from None
         opts = SimOptions(
             listen=args.listen,
             speed=args.speed,
             noise=args.noise,
             rate=args.rate,
+            home_alt=args.home_alt,
+            origin_alt=args.origin_alt,
+            vz_lag=args.vz_lag,
+            vz_noise=args.vz_noise,
+            autopilot=AutopilotOptions(ekf_delay=args.ekf_delay, params=params),
             duration=args.duration,
             z0=args.z0,
             seed=args.seed,
@@ -433,6 +560,7 @@ def cmd_mavlink_sim(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise CommandError(str(exc)) from None
     out.write(
         f"mavlink-sim: {vehicle.name}: {res.commands} commands received, "
-        f"{res.timeouts} command timeouts (exit {res.code})\n"
+        f"{res.timeouts} command timeouts, {res.disarms} disarms by the input hold "
+        f"(exit {res.code})\n"
     )
     return res.code

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from fuzzysmc.mavlink import (
+    AutopilotOptions,
     BridgeOptions,
     BridgeOutcome,
     CStepper,
@@ -43,6 +44,27 @@ from tests.mavlink.designed import SIM_VEHICLE, sim_vehicle_file
 #: tests/mavlink/designed.py).
 VEHICLE: Vehicle = SIM_VEHICLE
 WALL_MARGIN = 60.0  # s of wall time beyond the real-time run's own duration: nobody lives longer
+
+
+#: The ideal vehicle of the agreement tests: the surface at altitude 0 (``relative_alt`` is minus
+#: the depth), ``vz`` exact, the EKF ready at once, the throttle gain 1, every depth stream at
+#: 10 Hz. The ArduSub-faithful defaults are flown by tests/mavlink/test_ardusub.py.
+IDEAL_SIM: dict[str, Any] = {
+    "noise": 0.0, "rate": 10.0, "home_alt": 0.0, "vz_lag": 0.0, "vz_noise": 0.0,
+    "autopilot": AutopilotOptions(ekf_delay=0.0, params={"JS_GAIN_DEFAULT": 1.0, "JS_THR_GAIN": 1.0}),
+}  # fmt: skip
+#: The bridge as those tests fly it: it arms, depth from ``relative_alt`` (the offline loop's).
+IDEAL_BRIDGE: dict[str, Any] = {"arm": True, "depth_source": "global_position_int", "measure": 1.0}
+
+
+def ideal_bridge(**kw: Any) -> BridgeOptions:
+    """The bridge's options for the ideal vehicle (:data:`IDEAL_BRIDGE`, ``kw`` over them)."""
+    return BridgeOptions(connect="memory", **(IDEAL_BRIDGE | kw))
+
+
+def ideal_sim(**kw: Any) -> SimOptions:
+    """The ideal vehicle's options (:data:`IDEAL_SIM`, ``kw`` over them)."""
+    return SimOptions(listen="memory", **(IDEAL_SIM | kw))
 
 
 def _rows(text: str) -> list[dict[str, str]]:
@@ -91,14 +113,16 @@ def lockstep(
 ) -> Run:
     """Fly ``scenario`` (its control period the bridge's) against the simulator, in lock-step.
 
-    The defaults: the bridge's and the simulator's (20 Hz, 10 Hz telemetry), no depth noise,
-    the simulator running 15 s beyond the bridge's duration. ``clients``: further participants,
+    The defaults: :func:`ideal_bridge` and :func:`ideal_sim` (20 Hz, 10 Hz telemetry, no depth
+    noise), the simulator running 15 s beyond the bridge's duration, its preflight and its EKF
+    delay. ``clients``: further participants,
     each given the clock and its own link end to the simulator (``silent``: no bridge at all).
     """
-    bo = bridge or BridgeOptions(connect="memory")
-    so = sim or SimOptions(listen="memory", noise=0.0)
+    bo = bridge or ideal_bridge()
+    so = sim or ideal_sim()
     if math.isinf(so.duration):
-        so = replace(so, duration=(bo.duration if math.isfinite(bo.duration) else 60.0) + 15.0)
+        flight = bo.duration if math.isfinite(bo.duration) else 60.0
+        so = replace(so, duration=flight + 15.0 + bo.measure + so.autopilot.ekf_delay)
     clock = LockStep(limit=so.duration + 1.0)  # nothing outlives the simulator
     sim_end, bridge_end = memory_link_pair((so.system, so.component), (bo.source_system, 191))
     dt = 1.0 / bo.rate
@@ -197,7 +221,8 @@ def realtime(
         fuzzysmc_command(
             "mavlink-sim", str(sim_vehicle_file()), "--listen", f"udpin:127.0.0.1:{port}",
             "--speed", str(speed), "--noise", "0", "--duration", str(sim_duration),
-            "--log", str(sim_log),
+            "--log", str(sim_log), "--rate", "10", "--home-alt", "0", "--vz-lag", "0",
+            "--vz-noise", "0", "--ekf-delay", "0", "--param", "JS_GAIN_DEFAULT=1",
         ),
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
@@ -205,7 +230,7 @@ def realtime(
         fuzzysmc_command(
             "mavlink", str(scenario), "--connect", f"udpout:127.0.0.1:{port}",
             "--speed", str(speed), "--wait", "30", "--log", str(log), "--json", str(summary),
-            *bridge_args,
+            "--arm", "--depth-source", "global_position_int", "--measure", "1", *bridge_args,
         ),
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip

@@ -12,6 +12,7 @@ import io
 import math
 import os
 import signal
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +48,17 @@ from fuzzysmc.mavlink.pipe import memory_link_pair  # noqa: E402
 
 from .agreement import lockstep_timing, offline_scenario, realtime_timing, tolerance  # noqa: E402
 from .designed import STEP, designed_file, designed_scenario  # noqa: E402
-from .loopback import VEHICLE, Run, Stop, link_lateness, lockstep, realtime  # noqa: E402
+from .loopback import (  # noqa: E402
+    IDEAL_SIM,
+    VEHICLE,
+    Run,
+    Stop,
+    ideal_bridge,
+    ideal_sim,
+    link_lateness,
+    lockstep,
+    realtime,
+)
 
 SCENARIO = designed_scenario()  # fuzzysmc design bluerov2_heavy --step 5, made at test time
 RATE, TELEMETRY = 20.0, 10.0  # Hz: the bridge's and the simulator's defaults
@@ -57,12 +68,11 @@ T_FINAL = SCENARIO.simulation.t_final  # s, the design's duration (6/lam + 10 s)
 
 
 def _bridge(**kw: Any) -> BridgeOptions:
-    return BridgeOptions(connect="memory", **kw)
+    return ideal_bridge(**kw)
 
 
 def _sim(*faults: str, **kw: Any) -> SimOptions:
-    return SimOptions(listen="memory", noise=kw.pop("noise", 0.0), faults=tuple(
-        parse_fault(f) for f in faults), **kw)  # fmt: skip
+    return ideal_sim(faults=tuple(parse_fault(f) for f in faults), **kw)
 
 
 def _commands(run: Run, after: float = -math.inf) -> list[tuple[float, int]]:
@@ -282,7 +292,7 @@ def test_no_vehicle_exits_with_a_failsafe_status() -> None:
 def test_controller_nonfinite_status_gives_neutral() -> None:
     """VFR_HUD carries no vz: forcing vz gives the controller a non-finite rate, hence neutral.
 
-    Also asks for MANUAL mode and arming (pymavlink's own requests; the simulator ignores them).
+    Also asks for MANUAL mode and arming, both confirmed by the simulator's heartbeat.
     """
     bo = _bridge(
         duration=3.0, depth_source="vfr_hud", rate_source="vz", set_mode="MANUAL", arm=True
@@ -291,13 +301,15 @@ def test_controller_nonfinite_status_gives_neutral() -> None:
     assert run.bridge_code == 0, run.bridge_err
     events = [text for _, text in run.summary["events"]]
     assert "mode MANUAL requested" in events and "arming requested" in events
+    assert any(e.startswith("mode MANUAL confirmed by the heartbeat") for e in events)
+    assert any(e.startswith("armed: confirmed by the heartbeat") for e in events)
     assert "failsafe: controller non-finite status -> neutral" in events
     assert {r["status"] for r in run.log} == {"controller_nonfinite"}
     assert {z for _, z in _commands(run)} == {500}
 
 
 def test_a_live_target_drives_an_ascent_through_the_upward_thrust_map() -> None:
-    run = lockstep(SCENARIO, _bridge(duration=40.0, target=1.0), _sim(z0=4.0))
+    run = lockstep(SCENARIO, _bridge(duration=40.0, target=1.0, start_depth=4.0), _sim(z0=4.0))
     assert run.bridge_code == 0, run.bridge_err
     assert float(run.log[0]["z_d"]) == 1.0 and float(run.log[0]["depth"]) > 3.5
     # near the target: within the design's band (2 % of its 5 m step), which holds the steady
@@ -308,15 +320,17 @@ def test_a_live_target_drives_an_ascent_through_the_upward_thrust_map() -> None:
     assert ups and all(z > 500 for z in ups)  # upward thrust is z above neutral
 
 
-def test_the_simulator_holds_a_command_for_one_second_then_goes_neutral() -> None:
+def test_the_simulator_holds_a_command_for_three_seconds_then_disarms() -> None:
     def client(clock: LockStep, link: Any) -> Loop[None]:
         send_heartbeat(link, MAV_TYPE_ONBOARD_CONTROLLER)
         while link.recv_match(type="HEARTBEAT") is None:
             yield Wait(link, clock.now() + 0.1)
         link.mav.manual_control_send(1, 0, 0, 300, 0, 0)  # one command, then silence
-        yield Wait(None, clock.now() + 3.0)
+        yield Wait(None, clock.now() + 5.0)
 
-    run = lockstep(SCENARIO, sim=_sim(duration=5.0), clients=[client], silent=True)
+    autopilot = replace(IDEAL_SIM["autopilot"], armed=True)
+    run = lockstep(SCENARIO, sim=_sim(duration=7.0, autopilot=autopilot), clients=[client],
+                   silent=True)  # fmt: skip
     cmd, out = run.sim_rows("cmd"), run.sim_rows("timeout")
     assert len(cmd) == 1 and int(cmd[0]["z_command"]) == 300 and len(out) == 1
     thrust = z_to_thrust(VEHICLE, 300)
@@ -324,6 +338,9 @@ def test_the_simulator_holds_a_command_for_one_second_then_goes_neutral() -> Non
     held = float(out[0]["time"]) - float(cmd[0]["time"])
     assert abs(held - COMMAND_HOLD) <= DEFAULT_STEP + 1e-4  # ends on an integration step
     assert float(out[0]["depth"]) > float(cmd[0]["depth"]) + 0.1  # it dived meanwhile
+    assert run.sim is not None and run.sim.disarms == 1  # ArduSub's pilot-input failsafe
+    off = run.sim_rows("thrust_off")
+    assert off and float(off[-1]["time"]) == pytest.approx(float(out[0]["time"]))
 
 
 def _largest_gap(times: list[float]) -> float:

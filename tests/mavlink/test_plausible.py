@@ -19,7 +19,6 @@ from fuzzysmc.mavlink import (  # noqa: E402
     LockStep,
     Plausibility,
     RateEstimator,
-    SimOptions,
     StopFlag,
     Wait,
     bridge_loop,
@@ -34,7 +33,7 @@ from fuzzysmc.vehicles import Vehicle, load_vehicle  # noqa: E402
 from fuzzysmc.vehicles.vehicle import terminal_speed  # noqa: E402
 
 from .designed import designed_scenario  # noqa: E402
-from .loopback import Run, lockstep  # noqa: E402
+from .loopback import Run, ideal_bridge, ideal_sim, lockstep  # noqa: E402
 
 VEHICLE = load_vehicle("bluerov2_heavy")
 DT = 0.05
@@ -72,8 +71,8 @@ def test_the_check_rejects_what_the_vehicle_cannot_do_and_nothing_else() -> None
 
 
 def _fly(*faults: str, **bridge: Any) -> Run:
-    bo = BridgeOptions(connect="memory", duration=bridge.pop("duration", 12.0), **bridge)
-    so = SimOptions(listen="memory", noise=0.0, faults=tuple(parse_fault(f) for f in faults))
+    bo = ideal_bridge(duration=bridge.pop("duration", 12.0), **bridge)
+    so = ideal_sim(faults=tuple(parse_fault(f) for f in faults))
     return lockstep(designed_scenario(), bo, so)
 
 
@@ -131,8 +130,8 @@ def test_vz_alternating_at_327_m_s_is_rejected_instead_of_full_thrust_both_ways(
 
 
 def test_an_implausible_start_never_starts_control() -> None:
-    """A vehicle that reports 583.8 m above the surface from the start (an altitude above sea
-    level read as a depth): no control, exit 3 after --wait, saying why."""
+    """A vehicle whose ``relative_alt`` reads 583.8 m above the surface from the start (an
+    altitude above sea level, as ArduSub SITL's): the preflight refuses it (exit 2), saying why."""
     clock = LockStep(limit=20.0)
     vehicle, bridge = memory_link_pair()
     sc = designed_scenario()
@@ -151,10 +150,9 @@ def test_an_implausible_start_never_starts_control() -> None:
         RateEstimator(sc, DT), VEHICLE, sc.reference, io.StringIO(), clock, StopFlag(), bridge,
     )  # fmt: skip
     _, out = clock.run([altitude_vehicle(), loop])
-    assert out.code == 3
-    assert out.reason.startswith("no depth sample within 3 s (")
-    assert "implausible samples rejected)" in out.reason
-    assert out.counters["implausible_above_surface"] >= 29 and out.counters["depth_samples"] == 0
+    assert out.code == 2
+    assert "relative_alt reads a depth of -583.800 m at the start" in out.reason
+    assert out.counters["depth_samples"] == 0
     assert not out.log.rows  # control never started
 
 

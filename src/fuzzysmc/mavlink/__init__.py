@@ -8,16 +8,20 @@
 * :func:`offline_run`: the same loop without the link (the loopback tests' reference);
 * :class:`LockStep`, :class:`WallClock`, :func:`memory_link_pair`: the clocks and the in-memory
   link the loops run on (:func:`bridge_loop` and :func:`sim_loop` in lock-step);
-* :class:`Plausibility`: which depth samples are physically impossible (bad data).
+* :class:`Plausibility`: which depth samples are physically impossible (bad data);
+* :class:`DepthReader`, :class:`VehicleState`, :class:`AutopilotOptions`: depth that is depth,
+  what the bridge knows of the vehicle, and the simulated ArduSub's settings.
 
 The contract, the operator checks and the limits: ``docs/mavlink.md``. ``pymavlink`` (the
 ``mavlink`` extra) is imported only when a connection is opened; importing this package needs it not.
 """
 
+from fuzzysmc.mavlink.ardusub import VehicleState
 from fuzzysmc.mavlink.bridge import (
     DEPTH_TIMEOUT,
     EXIT_DONE,
     EXIT_FAILSAFE,
+    EXIT_REFUSED,
     HEARTBEAT_TIMEOUT,
     NEUTRAL_REPEATS,
     BridgeOptions,
@@ -26,6 +30,7 @@ from fuzzysmc.mavlink.bridge import (
     run_bridge,
 )
 from fuzzysmc.mavlink.clock import Clock, LockStep, LockStepError, TimeSource, Wait, WallClock
+from fuzzysmc.mavlink.depth import DepthReader
 from fuzzysmc.mavlink.link import SignalFlag, StopFlag
 from fuzzysmc.mavlink.mapping import Z_NEUTRAL, ZCommand, thrust_to_z, z_to_thrust
 from fuzzysmc.mavlink.offline import offline_run
@@ -42,6 +47,7 @@ from fuzzysmc.mavlink.sim import (
     run_sim,
     sim_loop,
 )
+from fuzzysmc.mavlink.sim_autopilot import AutopilotOptions
 from fuzzysmc.mavlink.stepper import (
     ControllerStepper,
     CStepper,
@@ -55,10 +61,12 @@ __all__ = [
     "DEPTH_TIMEOUT",
     "EXIT_DONE",
     "EXIT_FAILSAFE",
+    "EXIT_REFUSED",
     "HEARTBEAT_TIMEOUT",
     "LOG_COLUMNS",
     "NEUTRAL_REPEATS",
     "Z_NEUTRAL",
+    "AutopilotOptions",
     "BridgeOptions",
     "BridgeOutcome",
     "Clock",
@@ -69,6 +77,7 @@ __all__ = [
     "HeavePhysics",
     "LockStep",
     "LockStepError",
+    "DepthReader",
     "Plausibility",
     "PythonStepper",
     "RateEstimator",
@@ -77,6 +86,7 @@ __all__ = [
     "SimOutcome",
     "StopFlag",
     "TimeSource",
+    "VehicleState",
     "Wait",
     "WallClock",
     "ZCommand",

@@ -1,11 +1,15 @@
 """The companion-computer depth controller: a scenario's controller flying a MAVLink vehicle.
 
 The contract is ``docs/mavlink.md`` ("The contract"); in short: our ``HEARTBEAT`` at 1 Hz from the
-start, wait for the vehicle's (``MAV_TYPE_SUBMARINE``), depth from ``GLOBAL_POSITION_INT`` or
-``VFR_HUD``, heave rate from ``vz`` or the scenario's estimator, physically impossible samples rejected
+start, wait for the vehicle's (``MAV_TYPE_SUBMARINE``), then the preflight
+(:mod:`~fuzzysmc.mavlink.preflight`: streams requested and measured, mode and arming confirmed, the
+pilot gain read, the depth source chosen and zeroed), depth from :mod:`~fuzzysmc.mavlink.depth`,
+heave rate from ``vz`` or the scenario's estimator, physically impossible samples rejected
 (:mod:`~fuzzysmc.mavlink.plausible`), ``MANUAL_CONTROL`` at the command rate with ``z`` from
-:func:`~fuzzysmc.mavlink.mapping.thrust_to_z`, and the failsafes below, each logged with its time.
-Exit codes: :data:`EXIT_DONE`, :data:`EXIT_FAILSAFE`, 130 (SIGINT), 143 (SIGTERM).
+:func:`~fuzzysmc.mavlink.mapping.thrust_to_z` through the vehicle's gain, only while it is armed in
+a supported mode (neutral otherwise, the controller reset), and the failsafes below, each logged
+with its time. Exit codes: :data:`EXIT_DONE`, :data:`EXIT_REFUSED`, :data:`EXIT_FAILSAFE`, 130
+(SIGINT), 143 (SIGTERM).
 
 The loop reads time only from a clock and yields its waits (:mod:`~fuzzysmc.mavlink.clock`):
 :func:`run_bridge` runs it on the wall clock, :func:`bridge_loop` hands it to a
@@ -19,22 +23,24 @@ import math
 import signal
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, TextIO
 
+from fuzzysmc.mavlink.ardusub import SUPPORTED_MODES, VehicleState, mode_name
 from fuzzysmc.mavlink.clock import Clock, Loop, TimeSource, Wait, WallClock, drive
+from fuzzysmc.mavlink.depth import DepthReader, DepthSource
 from fuzzysmc.mavlink.link import (
     MAV_TYPE_ONBOARD_CONTROLLER,
     MAV_TYPE_SUBMARINE,
     SignalFlag,
     StopFlag,
-    depth_from_message,
     open_link,
     send_heartbeat,
 )
 from fuzzysmc.mavlink.mapping import Z_NEUTRAL
 from fuzzysmc.mavlink.plausible import DEPTH_MARGIN, Plausibility
+from fuzzysmc.mavlink.preflight import preflight
 from fuzzysmc.mavlink.records import ControlLog, write_text_atomic
 from fuzzysmc.mavlink.stepper import ControllerStepper, RateEstimator, decide
 from fuzzysmc.reference import Reference
@@ -44,6 +50,7 @@ __all__ = [
     "DEPTH_TIMEOUT",
     "EXIT_DONE",
     "EXIT_FAILSAFE",
+    "EXIT_REFUSED",
     "HEARTBEAT_TIMEOUT",
     "NEUTRAL_REPEATS",
     "BridgeOptions",
@@ -55,15 +62,17 @@ __all__ = [
 DEPTH_TIMEOUT = 0.5
 """No depth sample for longer than this (s) → neutral until depth returns."""
 HEARTBEAT_TIMEOUT = 2.0
-"""No vehicle heartbeat for longer than this (s) → neutral until it returns."""
+"""No vehicle heartbeat for longer than this (s) → neutral until it returns (before ArduSub's own
+3 s pilot-input hold ends and it disarms)."""
 NEUTRAL_REPEATS = 3
 """Neutral commands sent when the run ends (stop, failsafe stop, SIGINT, SIGTERM)."""
 EXIT_DONE = 0
 """The run reached ``--duration``."""
+EXIT_REFUSED = 2
+"""The preflight refused the flight (a mode, arming, rate, depth or gain check did not pass)."""
 EXIT_FAILSAFE = 3
 """Stopped by a failsafe: max depth, non-finite depth, or no vehicle heartbeat at the start."""
 
-DepthSource = Literal["auto", "global_position_int", "vfr_hud"]
 RateSource = Literal["auto", "vz", "estimator"]
 
 
@@ -84,18 +93,31 @@ class BridgeOptions:
     target
         Constant set point (m) replacing the scenario's reference, or ``None``.
     depth_source
-        ``auto`` (the first of ``GLOBAL_POSITION_INT``, ``VFR_HUD`` to arrive) or one forced.
+        ``auto`` (``SCALED_PRESSURE2`` when it comes at the rate, else ``GLOBAL_POSITION_INT``)
+        or one forced (:mod:`~fuzzysmc.mavlink.depth`).
+    start_depth
+        The vehicle's depth (m) at the start: the zero of the pressure, what ``relative_alt``
+        must read.
+    density
+        Water density (kg/m³) of the pressure depth; ``None``: the vehicle file's.
+    telemetry
+        The rate (Hz) requested for the depth streams (``MAV_CMD_SET_MESSAGE_INTERVAL``).
+    min_rate
+        The depth stream's required rate (Hz); the measured one must reach 90 % of it.
+    measure
+        The measurement window (s) before control (rates, the pressure's zero).
     rate_source
         ``auto`` (``vz`` of ``GLOBAL_POSITION_INT`` when it is the depth source, else the
         estimator), ``vz`` or ``estimator``.
     arm, set_mode
-        Arm the vehicle / set this mode (e.g. ``MANUAL``) after its first heartbeat; never otherwise.
+        Arm the vehicle / set this mode (``MANUAL`` or ``STABILIZE``), confirmed by its heartbeat,
+        retried until ``wait``; never otherwise.
     system
         The vehicle's system id; ``None``: the first submarine heartbeat's.
     source_system, source_component
         Our ids (ArduSub takes ``MANUAL_CONTROL`` only from its ``SYSID_MYGCS``, 255 by default).
     wait
-        Time (s) to wait for the vehicle's first heartbeat and first depth sample.
+        Time (s) each preflight step may take (heartbeat, mode, arming, first depth sample).
     speed
         Clock speed factor; only against ``fuzzysmc mavlink-sim --speed`` with the same value
         (ignored when :func:`run_bridge` is given a clock).
@@ -114,6 +136,11 @@ class BridgeOptions:
     max_depth: float = math.inf
     target: float | None = None
     depth_source: DepthSource = "auto"
+    start_depth: float = 0.0
+    density: float | None = None
+    telemetry: float = 10.0
+    min_rate: float = 10.0
+    measure: float = 5.0
     rate_source: RateSource = "auto"
     arm: bool = False
     set_mode: str | None = None
@@ -149,6 +176,8 @@ class BridgeOutcome:
     log: ControlLog = field(default_factory=ControlLog)
     vehicle_system: int | None = None
     max_lateness: float = 0.0  # s, worst delay of a control tick after its scheduled time
+    rates: dict[str, float] = field(default_factory=dict)  # Hz, measured before control
+    gain: float | None = None  # the throttle gain flown (pilot gain x JS_THR_GAIN)
 
 
 class _Bridge:
@@ -179,7 +208,13 @@ class _Bridge:
         self.sys: int | None = opts.system
         self.comp: int | None = None
         self.last_hb = -math.inf
-        self.source: str | None = None if opts.depth_source == "auto" else opts.depth_source
+        self.state = VehicleState()
+        rho = vehicle.water_density if opts.density is None else opts.density
+        self.reader = DepthReader(rho, vehicle.gravity, opts.start_depth)
+        self.raws: dict[str, list[float]] = {}  # raw depth values of the measurement window
+        self.measuring = False
+        self.gain = 1.0
+        self.source: str | None = None  # chosen by the preflight
         self.depth = math.nan
         self.vz = math.nan
         self.depth_time = -math.inf
@@ -194,6 +229,10 @@ class _Bridge:
         self.out.events.append((t, text))
         self.err.write(f"[{t:8.2f} s] {text}\n")
         self.err.flush()
+
+    def refuse(self, why: str) -> None:
+        """The preflight refuses the flight: exit :data:`EXIT_REFUSED` with ``why``."""
+        self.stop = (EXIT_REFUSED, f"refused: {why}")
 
     def heartbeat_due(self) -> None:
         now = self.clock.now()
@@ -220,6 +259,7 @@ class _Bridge:
             self.comp = comp
             c["heartbeats"] += 1
             self.last_hb = self.clock.now()
+            self.state.update(msg, self.last_hb)
             return
         if self.sys is None:  # not yet known: nothing else to judge it by
             c["before_heartbeat"] += 1
@@ -227,16 +267,17 @@ class _Bridge:
         if src != self.sys or (self.comp is not None and comp != self.comp):
             c["foreign"] += 1
             return
-        sample = depth_from_message(msg)
+        now = self.clock.now()
+        self.state.update(msg, now)
+        sample = DepthReader.raw(msg)
         if sample is None:
             return
-        source, depth, rate = sample
-        if self.source is None:
-            self.source = source
-            self.event(f"depth from {kind}")
+        source, raw, rate = sample
+        if self.measuring:
+            self.raws.setdefault(source, []).append(raw)
         if source != self.source:
             return
-        now = self.clock.now()
+        depth = self.reader.depth(source, raw)
         why = self.plausible.check(now, depth, rate, self.use_vz())
         if why is not None:
             c[f"implausible_{why}"] += 1
@@ -290,23 +331,6 @@ class _Bridge:
             if i + 1 < times:
                 yield Wait(None, self.clock.now() + self.dt / 4.0)
 
-    def prepare_vehicle(self) -> None:
-        mu_conn = self.conn
-        mu_conn.target_system = self.sys
-        mu_conn.target_component = self.comp if self.comp is not None else 1
-        if self.o.set_mode is not None:
-            mapping = mu_conn.mode_mapping() or {}
-            mode = self.o.set_mode.upper()
-            if mode not in mapping:
-                raise ValueError(
-                    f"--set-mode: unknown mode {self.o.set_mode!r} (known: {sorted(mapping)})"
-                )
-            mu_conn.set_mode(mapping[mode])
-            self.event(f"mode {mode} requested")
-        if self.o.arm:
-            mu_conn.arducopter_arm()
-            self.event("arming requested")
-
     # -- the run -------------------------------------------------------------------------------
     def run(self, signals: StopFlag) -> Loop[BridgeOutcome]:
         self.signals = signals
@@ -346,7 +370,11 @@ class _Bridge:
             yield from self._finish()
             return
         self.event(f"vehicle system {self.sys} (component {self.comp})")
-        self.prepare_vehicle()
+        if not (yield from preflight(self)):
+            yield from self._finish()
+            return
+        self.out.gain = self.gain
+        self.fresh = False  # time zero from a sample that arrives now, not one of the preflight
         if not (
             yield from self._wait_for(
                 "depth sample", lambda: self.fresh and math.isfinite(self.depth)
@@ -379,6 +407,7 @@ class _Bridge:
         self.estimator.reset()
         u_prev = 0.0
         failsafe = ""
+        reference, t_ref = self.reference, 0.0  # what is flown, and since when (s)
         k = 0
         while True:
             t = k * dt
@@ -389,7 +418,7 @@ class _Bridge:
                 return
             now = self.clock.now()
             self.out.max_lateness = max(self.out.max_lateness, now - self.t0 - t)
-            ref = self.reference.sample(t)
+            ref = reference.sample(t - t_ref)
             z_d = float(ref.z_d[0])
             depth = self.depth
             if self.fresh and not math.isfinite(depth):
@@ -403,14 +432,34 @@ class _Bridge:
             status = "ok"
             if now - self.last_hb > HEARTBEAT_TIMEOUT:
                 status = "no_heartbeat"
+            elif not self.state.armed:
+                status = "disarmed"
+            elif not self.state.in_control:
+                status = "mode"
             elif now - self.depth_time > DEPTH_TIMEOUT:
                 status = "implausible_depth" if self.rejecting else "no_depth"
             if status != failsafe:
-                if status != "ok":
+                if status in ("disarmed", "mode"):
+                    what = (
+                        "disarmed" if status == "disarmed" else f"in {mode_name(self.state.mode)}"
+                    )
+                    self.event(f"vehicle {what}: neutral, controller reset")
+                elif status != "ok":
                     self.event(f"failsafe: {status.replace('_', ' ')} -> neutral")
+                elif failsafe in ("disarmed", "mode"):
+                    if self.reference.is_step and math.isfinite(depth):
+                        reference, t_ref = self._rebase(depth), t
+                    self.stepper.reset()
+                    self.estimator.reset()
+                    self.event(f"vehicle armed in {mode_name(self.state.mode)}: control resumes "
+                               f"from {depth:.3f} m")  # fmt: skip
                 elif failsafe:
                     self.event(f"{failsafe.replace('_', ' ')} cleared: control resumes")
                 failsafe = status
+            gain, _ = self.state.gain()
+            if status == "ok" and gain is not None and gain != self.gain:
+                self.event(f"throttle gain now {gain:g} (was {self.gain:g})")
+                self.gain = gain
             if status != "ok":
                 self.send_z(Z_NEUTRAL)
                 self.out.log.add(t, depth, math.nan, z_d, math.nan, 0.0, Z_NEUTRAL, False, status)
@@ -421,7 +470,7 @@ class _Bridge:
             r = (z_d, float(ref.zd_dot[0]), float(ref.zd_ddot[0]))
             d = decide(
                 self.stepper, self.estimator, self.vehicle, t, r, depth, self.vz, self.fresh,
-                u_prev, use_vz,
+                u_prev, use_vz, self.gain,
             )  # fmt: skip
             self.fresh = False
             if d.status != "ok" and failsafe != d.status:
@@ -433,6 +482,11 @@ class _Bridge:
             )
             u_prev = d.commanded
             k += 1
+
+    def _rebase(self, depth: float) -> Reference:
+        """The reference flown after control resumes at ``depth`` (m): the scenario's step (or
+        ``--target``) again, from there, so the set point does not jump (a sine flies on)."""
+        return replace(self.reference, z_start=depth, t_step=0.0)
 
 
 def bridge_loop(
@@ -454,6 +508,14 @@ def bridge_loop(
     """
     if not (math.isfinite(opts.rate) and opts.rate > 0.0):
         raise ValueError(f"--rate: must be finite and > 0 Hz, got {opts.rate!r}")
+    for name, value in (("--telemetry", opts.telemetry), ("--measure", opts.measure)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
+    if not (math.isfinite(opts.min_rate) and opts.min_rate >= 0.0):
+        raise ValueError(f"--min-rate: must be finite and >= 0 Hz, got {opts.min_rate!r}")
+    if opts.set_mode is not None and opts.set_mode.upper() not in SUPPORTED_MODES:
+        raise ValueError(f"--set-mode: {opts.set_mode!r} is not a mode the bridge flies in "
+                         f"(one of {', '.join(sorted(SUPPORTED_MODES))})")  # fmt: skip
     bridge = _Bridge(opts, stepper, estimator, vehicle, reference, err, clock, link)
     return bridge.run(stop)
 

@@ -14,8 +14,15 @@ clamped to ``[-1, 1]``. The dead-band is not compensated: a request inside it pr
 on the vehicle as in ``fuzzysmc run``, so that what flies is what was simulated (``fuzzysmc
 design`` sizes the boundary layer for the dead-band).
 
-Assumed on the vehicle: ArduSub in MANUAL mode passes ``z`` linearly to the vertical thrusters
-(pilot gain 100 %, no input shaping), and forward thrust of the vertical T200s pushes down (the
+The pilot gain: ArduSub scales ``z - 500`` by its pilot gain (``PilotGain``, starting at
+``JS_GAIN_DEFAULT``) times ``JS_THR_GAIN`` before the throttle channel, so the thrusters receive
+``c = g (500 - z) / 500`` with ``g`` their product: ``z`` reaches only ``g`` of the full thrust.
+Both functions take ``gain`` (``g``, default 1): :func:`thrust_to_z` divides the command by it
+(saturating at the reduced authority ``g`` times the vehicle's limits), :func:`z_to_thrust`
+multiplies by it, so the map flown is the gain the vehicle reports (``docs/mavlink.md``).
+
+Assumed on the vehicle: ArduSub in MANUAL or STABILIZE passes the scaled ``z`` linearly to the
+vertical thrusters (no input shaping), and forward thrust of the vertical T200s pushes down (the
 vehicle file's ``thruster.max_down`` note). ``docs/mavlink.md`` lists what to check.
 """
 
@@ -66,10 +73,17 @@ class ZCommand(NamedTuple):
     saturated: bool
 
 
-def z_to_thrust(vehicle: Vehicle, z: float) -> float:
+def _check_gain(gain: float) -> float:
+    if not (math.isfinite(gain) and 0.0 < gain <= 1.0):
+        raise ValueError(f"pilot gain: must be in (0, 1], got {gain!r}")
+    return float(gain)
+
+
+def z_to_thrust(vehicle: Vehicle, z: float, gain: float = 1.0) -> float:
     """Total vertical thrust (N, positive down) of ``vehicle`` for ``MANUAL_CONTROL.z``.
 
-    ``z`` is clamped to ``[0, 1000]``; ``c = (500 - z) / 500`` goes through the vehicle's thrust map.
+    ``z`` is clamped to ``[0, 1000]``; ``c = gain (500 - z) / 500`` goes through the vehicle's
+    thrust map (``gain``: the pilot gain times ``JS_THR_GAIN``, in ``(0, 1]``).
 
     Examples
     --------
@@ -78,8 +92,9 @@ def z_to_thrust(vehicle: Vehicle, z: float) -> float:
     >>> z_to_thrust(v, 500), round(z_to_thrust(v, 0), 3), round(z_to_thrust(v, 1000), 3)
     (0.0, 205.94, -159.652)
     """
+    g = _check_gain(gain)
     zc = min(max(float(z), Z_MIN), Z_MAX)
-    c = (Z_NEUTRAL - zc) / Z_SPAN
+    c = g * (Z_NEUTRAL - zc) / Z_SPAN
     return float(vehicle.thrust(c)) + 0.0  # + 0.0: no negative zero
 
 
@@ -96,8 +111,11 @@ def allocate(vehicle: Vehicle, thrust: float) -> float:
     return u / hi if u >= 0.0 else u / -lo
 
 
-def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
+def thrust_to_z(vehicle: Vehicle, thrust: float, gain: float = 1.0) -> ZCommand:
     """The ``MANUAL_CONTROL.z`` of a total vertical ``thrust`` request (N, positive down).
+
+    ``gain`` (in ``(0, 1]``) is the vehicle's pilot gain times ``JS_THR_GAIN``: the request is
+    then saturated to ``gain`` times the limits and ``z = 500 - 500 c / gain``.
 
     The request is saturated to the vehicle's limits (``Vehicle.thrust_limits``), allocated
     linearly, ``c = u / D`` down and ``u / U`` up (the module docstring), and rounded to the
@@ -114,11 +132,15 @@ def thrust_to_z(vehicle: Vehicle, thrust: float) -> ZCommand:
     (0, 1000, True)
     >>> thrust_to_z(v, 10.0)  # inside the dead-band (12.9 N down): no thrust
     ZCommand(z=476, thrust=0.0, saturated=False)
+    >>> thrust_to_z(v, 1000.0, gain=0.5).z, round(thrust_to_z(v, 1000.0, gain=0.5).thrust, 2)
+    (0, 96.11)
     """
+    g = _check_gain(gain)
     if not math.isfinite(thrust):
         return ZCommand(Z_NEUTRAL, 0.0, False)
     lo, hi = vehicle.thrust_limits
-    saturated = thrust > hi or thrust < lo
-    z = int(round(Z_NEUTRAL - Z_SPAN * allocate(vehicle, thrust)))
+    saturated = thrust > g * hi or thrust < g * lo
+    c = min(max(allocate(vehicle, thrust) / g, -1.0), 1.0)
+    z = int(round(Z_NEUTRAL - Z_SPAN * c))
     z = min(max(z, Z_MIN), Z_MAX)
-    return ZCommand(z, z_to_thrust(vehicle, z), saturated)
+    return ZCommand(z, z_to_thrust(vehicle, z, g), saturated)

@@ -1,12 +1,17 @@
-"""A MAVLink vehicle simulator: a vehicle file's heave model behind an ArduSub-like interface.
+"""A MAVLink vehicle simulator: a vehicle file's heave model behind ArduSub's interface.
 
 It listens on a pymavlink URL (``udpin:`` learns its peer from the first packet, which is why the
 controller sends its heartbeat from the start), integrates :class:`~.physics.HeavePhysics` in real
-time (or ``speed`` times faster), and sends ``HEARTBEAT`` (``MAV_TYPE_SUBMARINE``) at 1 Hz,
-``GLOBAL_POSITION_INT`` and ``VFR_HUD`` at the telemetry rate with Gaussian depth noise. It takes
-``MANUAL_CONTROL`` addressed to its system id (or to 0), maps ``z`` to thrust with
-:func:`~.mapping.z_to_thrust` (the vehicle file's thrust map), holds the last command for at most
-:data:`COMMAND_HOLD` s and then goes neutral, like ArduSub's pilot-input timeout.
+time (or ``speed`` times faster), and behaves as ArduSub SITL does (:mod:`.sim_autopilot`: boot
+and EKF delay, arming, modes, the pilot gain and its parameters, the stream rates, the 3 s input
+hold then disarm). It sends ``HEARTBEAT`` (``MAV_TYPE_SUBMARINE``, armed flag, mode) at 1 Hz and
+each stream at its rate, with Gaussian depth noise: ``GLOBAL_POSITION_INT`` (``alt`` above sea
+level, ``home_alt - z``; ``relative_alt`` above the ``origin_alt`` datum; ``vz`` lagged and noisy,
+as an EKF's), ``VFR_HUD`` (``alt`` above sea level; both altitudes 0 before the EKF is ready),
+``SCALED_PRESSURE2`` (absolute pressure ``101325 Pa + ρ g z``) and ``PilotGain``. It takes
+``MANUAL_CONTROL`` addressed to its system id (or to 0) and maps ``z`` to thrust with
+:func:`~.mapping.z_to_thrust` through the gain (the vehicle file's thrust map), while armed in
+MANUAL or STABILIZE.
 
 Fault injection (``--fault KIND@START[+DURATION]``, times in s from the first ``MANUAL_CONTROL``
 received, i.e. from when the controller starts commanding; duration ``inf`` by default):
@@ -44,6 +49,7 @@ from fuzzysmc.mavlink.link import (
 from fuzzysmc.mavlink.mapping import Z_NEUTRAL, z_to_thrust
 from fuzzysmc.mavlink.physics import DEFAULT_STEP, HeavePhysics
 from fuzzysmc.mavlink.records import write_text_atomic
+from fuzzysmc.mavlink.sim_autopilot import COMMAND_HOLD, AutopilotOptions, SimAutopilot
 from fuzzysmc.vehicles import Vehicle
 
 __all__ = [
@@ -60,8 +66,9 @@ __all__ = [
     "sim_loop",
 ]
 
-COMMAND_HOLD = 1.0
-"""Longest time (s) the simulator holds the last ``MANUAL_CONTROL`` before going neutral."""
+P_SURFACE = 101325.0
+"""Pa: the absolute pressure ``SCALED_PRESSURE2`` reads at the surface."""
+DEPTH_STREAMS = ("GLOBAL_POSITION_INT", "VFR_HUD", "SCALED_PRESSURE2")
 FAULT_KINDS: tuple[str, ...] = ("depth", "heartbeat", "nan", "foreign", "jump", "deep", "vz")
 JUMP_DEPTH = -1.0e6
 """m: the depth the ``jump`` fault reports (above the surface)."""
@@ -70,8 +77,6 @@ DEEP_OFFSET = 50.0
 VZ_SPIKE = 327.0
 """m/s: the ``vz`` fault's alternating rate (near ``GLOBAL_POSITION_INT.vz``'s int16 limit)."""
 ARDUPILOT = 3  # MAV_AUTOPILOT_ARDUPILOTMEGA, as ArduSub reports itself
-CUSTOM_MODE_ENABLED = 1  # MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
-SUB_MANUAL = 19  # ArduSub's MANUAL mode number
 MAV_TYPE_GROUND_ROVER = 10
 
 
@@ -126,9 +131,18 @@ class SimOptions:
     speed
         Time runs this many times faster than the wall clock.
     noise
-        Standard deviation of the depth noise (m).
+        Standard deviation of the depth noise (m), of every depth-carrying message.
     rate
-        Telemetry rate (Hz) of ``GLOBAL_POSITION_INT`` and ``VFR_HUD``.
+        When given, the default rate (Hz) of the three depth streams (else the autopilot's).
+    home_alt
+        Altitude (m above sea level) of the surface (ArduSub SITL's default home: 584 m).
+    origin_alt
+        Altitude (m above sea level) ``relative_alt`` is measured from (0: as ArduSub SITL
+        reports it, equal to ``alt``).
+    vz_lag, vz_noise
+        ``vz``: first-order lag (s) and noise standard deviation (m/s) on the true heave rate.
+    autopilot
+        The autopilot's settings (:class:`~.sim_autopilot.AutopilotOptions`).
     duration
         Simulated time (s) before the simulator stops by itself; ``inf``: until a signal.
     z0
@@ -148,7 +162,12 @@ class SimOptions:
     listen: str
     speed: float = 1.0
     noise: float = 0.01
-    rate: float = 10.0
+    rate: float | None = None
+    home_alt: float = 584.0
+    origin_alt: float = 0.0
+    vz_lag: float = 0.3
+    vz_noise: float = 0.02
+    autopilot: AutopilotOptions = field(default_factory=AutopilotOptions)
     duration: float = math.inf
     z0: float = 0.0
     seed: int = 1
@@ -166,10 +185,14 @@ class SimOutcome:
     code: int = 0
     commands: int = 0
     timeouts: int = 0
+    disarms: int = 0  # by the input hold
     rows: list[tuple[float, str, int, float, float, float]] = field(default_factory=list)
+    messages: list[tuple[float, str]] = field(default_factory=list)  # the autopilot's
 
     def to_csv(self) -> str:
-        """Rows ``time,event,z_command,thrust,depth,w`` (event ``cmd``, ``tel``, ``hb`` or ``timeout``)."""
+        """Rows ``time,event,z_command,thrust,depth,w`` (event ``cmd``, ``tel`` (a depth message),
+        ``hb``, ``timeout`` (the input hold ended: disarmed) or ``thrust_z``, ``thrust_alt_hold``,
+        ``thrust_off`` (what drives the thrusters changed: ``z``, ALT_HOLD, nothing))."""
         lines = ["time,event,z_command,thrust,depth,w"]
         for t, ev, z, u, d, w in self.rows:
             lines.append(f"{t:.4f},{ev},{z},{u:.6g},{d:.6g},{w:.6g}")
@@ -198,6 +221,14 @@ class _Sim:
         self.first_cmd = math.inf  # s, when the first MANUAL_CONTROL arrived
         self.out = SimOutcome()
         self.conn: Any = None
+        self.ap = SimAutopilot(o.autopilot)
+        if o.rate is not None:
+            for name in DEPTH_STREAMS:
+                self.ap.rates[name] = o.rate
+        self.rho_g = vehicle.water_density * vehicle.gravity  # Pa/m
+        self.vz_state = 0.0  # m/s, the lagged rate
+        self.vz_time = 0.0  # s, when it was last updated
+        self.regime = "off"  # what drives the thrusters: z, alt_hold or off (disarmed)
 
     def fault(self, kind: str, t: float) -> bool:
         """Whether a fault of ``kind`` is in force at ``t`` (faults count from the first command)."""
@@ -210,8 +241,19 @@ class _Sim:
         if self.holding and t - self.last_cmd > COMMAND_HOLD:
             self.holding = False
             self.out.timeouts += 1
+            self.ap.hold_expired(t, self.last_cmd)
             self.out.rows.append((t, "timeout", Z_NEUTRAL, 0.0, self.phys.z, self.phys.w))
-        return self.u_cmd if self.holding else 0.0
+        hold = self.ap.alt_hold_thrust(self.phys.z, self.phys.w, self.v.net_weight)
+        if hold is not None:
+            lo, hi = self.v.thrust_limits
+            u = min(max(hold, lo), hi)
+        else:
+            u = self.u_cmd if self.holding and self.ap.passes_z() else 0.0
+        regime = "alt_hold" if hold is not None else ("z" if self.ap.passes_z() else "off")
+        if regime != self.regime:
+            self.regime = regime
+            self.out.rows.append((t, f"thrust_{regime}", self.z_cmd, u, self.phys.z, self.phys.w))
+        return u
 
     def catch_up(self, now: float) -> None:
         h = self.phys.h
@@ -219,11 +261,17 @@ class _Sim:
             self.phys.step(self.thrust_now())
 
     def handle(self, msg: Any, now: float) -> None:
-        if msg.get_type() != "MANUAL_CONTROL" or msg.target not in (0, self.o.system):
+        kind = msg.get_type()
+        if kind in ("COMMAND_LONG", "SET_MODE", "PARAM_REQUEST_READ"):
+            if msg.target_system in (0, self.o.system):
+                self.catch_up(now)
+                self.ap.command(self.conn.mav, msg, now, self.phys.z)
+            return
+        if kind != "MANUAL_CONTROL" or msg.target not in (0, self.o.system):
             return
         self.catch_up(now)
         self.z_cmd = int(msg.z)
-        self.u_cmd = z_to_thrust(self.v, self.z_cmd)
+        self.u_cmd = z_to_thrust(self.v, self.z_cmd, self.ap.gain)
         self.last_cmd = self.phys.t
         self.first_cmd = min(self.first_cmd, now)
         self.holding = True
@@ -239,43 +287,76 @@ class _Sim:
         finally:
             mav.srcSystem, mav.srcComponent = old
 
-    def telemetry(self, now: float) -> None:
+    def measured(self, now: float) -> tuple[float, float]:
+        """The depth (m) and ``vz`` (m/s) a message sent at ``now`` carries: noise, the lag, the
+        faults."""
         z, w = self.phys.z, self.phys.w
+        zm = z + (self.o.noise * float(self.rng.standard_normal()) if self.o.noise > 0 else 0.0)
+        lag = self.o.vz_lag
+        if lag > 0.0:
+            self.vz_state += (w - self.vz_state) * (1.0 - math.exp(-(now - self.vz_time) / lag))
+        else:
+            self.vz_state = w
+        self.vz_time = now
+        vz = self.vz_state
+        if self.o.vz_noise > 0.0:
+            vz += self.o.vz_noise * float(self.rng.standard_normal())
+        if self.fault("jump", now):
+            zm = JUMP_DEPTH
+        elif self.fault("deep", now):
+            zm += DEEP_OFFSET
+        if self.fault("vz", now):
+            vz = VZ_SPIKE if self.spikes % 2 == 0 else -VZ_SPIKE
+            self.spikes += 1
+        return zm, vz
+
+    def telemetry(self, name: str, now: float) -> None:
+        """Send one message of the stream ``name``."""
+        w = self.phys.w
         boot_ms = int(now * 1000.0) & 0xFFFFFFFF
         mav = self.conn.mav
+        if name == "NAMED_VALUE_FLOAT":
+            mav.named_value_float_send(boot_ms, b"PilotGain", self.ap.pilot_gain)
+            return
+        if name == "VFR_HUD" and self.fault("foreign", now):
+            self.foreign(boot_ms)
         if self.fault("nan", now):
-            mav.vfr_hud_send(0.0, 0.0, 0, 0, math.nan, 0.0)
-            self.out.rows.append((now, "tel", -1, math.nan, math.nan, w))
-        elif not self.fault("depth", now):
-            zm = z + (self.o.noise * float(self.rng.standard_normal()) if self.o.noise > 0 else 0.0)
-            vz = w
-            if self.fault("jump", now):
-                zm = JUMP_DEPTH
-            elif self.fault("deep", now):
-                zm += DEEP_OFFSET
-            if self.fault("vz", now):
-                vz = VZ_SPIKE if self.spikes % 2 == 0 else -VZ_SPIKE
-                self.spikes += 1
-            rel_mm = int(round(-zm * 1000.0))
+            if name == "VFR_HUD":
+                mav.vfr_hud_send(0.0, 0.0, 0, 0, math.nan, 0.0)
+                self.out.rows.append((now, "tel", -1, math.nan, math.nan, w))
+            return
+        if self.fault("depth", now):
+            return
+        zm, vz = self.measured(now)
+        ready = self.ap.ekf_ready(now)
+        alt = self.o.home_alt - zm if ready else 0.0  # m above sea level (0: no origin yet)
+        if name == "GLOBAL_POSITION_INT":
+            alt_mm = int(round(alt * 1000.0))
+            rel_mm = int(round((alt - self.o.origin_alt) * 1000.0)) if ready else 0
             vz_cms = int(round(vz * 100.0))
-            mav.global_position_int_send(boot_ms, 0, 0, rel_mm, rel_mm, 0, 0, vz_cms, 65535)
-            mav.vfr_hud_send(0.0, 0.0, 0, 0, -zm, -vz)
-            self.out.rows.append((now, "tel", -1, math.nan, zm, w))
-        if self.fault("foreign", now):
-            noise = self.rng.integers(0, 256, 36, dtype=np.uint8).tobytes()
-            self.conn.write(noise[:24] + b"\xfd\x09\x00\x00\x00" + noise[24:])
-            deep = -100000  # mm: 100 m down, far beyond any test's --max-depth
+            mav.global_position_int_send(boot_ms, 0, 0, alt_mm, rel_mm, 0, 0, vz_cms, 65535)
+        elif name == "VFR_HUD":
+            mav.vfr_hud_send(0.0, 0.0, 0, 0, alt, -vz)
+        else:  # SCALED_PRESSURE2, hPa
+            mav.scaled_pressure2_send(boot_ms, (P_SURFACE + self.rho_g * zm) / 100.0, 0.0, 1500)
+        self.out.rows.append((now, "tel", -1, math.nan, zm, w))
 
-            def sub_hb(m: Any) -> None:
-                m.heartbeat_send(MAV_TYPE_SUBMARINE, 3, 0, 0, 4)
+    def foreign(self, boot_ms: int) -> None:
+        """The ``foreign`` fault's garbage and other systems' messages (the module docstring)."""
+        noise = self.rng.integers(0, 256, 36, dtype=np.uint8).tobytes()
+        self.conn.write(noise[:24] + b"\xfd\x09\x00\x00\x00" + noise[24:])
+        deep = -100000  # mm: 100 m down, far beyond any test's --max-depth
 
-            def deep_gpi(m: Any) -> None:
-                m.global_position_int_send(boot_ms, 0, 0, deep, deep, 0, 0, 0, 65535)
+        def sub_hb(m: Any) -> None:
+            m.heartbeat_send(MAV_TYPE_SUBMARINE, 3, 0, 0, 4)
 
-            self.send_as(42, 1, sub_hb)
-            self.send_as(42, 1, deep_gpi)
-            self.send_as(43, 1, lambda m: m.heartbeat_send(MAV_TYPE_GROUND_ROVER, 3, 0, 0, 4))
-            self.send_as(self.o.system, 99, deep_gpi)
+        def deep_gpi(m: Any) -> None:
+            m.global_position_int_send(boot_ms, 0, 0, deep, deep, 0, 0, 0, 65535)
+
+        self.send_as(42, 1, sub_hb)
+        self.send_as(42, 1, deep_gpi)
+        self.send_as(43, 1, lambda m: m.heartbeat_send(MAV_TYPE_GROUND_ROVER, 3, 0, 0, 4))
+        self.send_as(self.o.system, 99, deep_gpi)
 
     def drain(self) -> None:
         """Handle every message waiting on the link."""
@@ -295,8 +376,8 @@ class _Sim:
         )
         self.err.write(f"mavlink-sim: {self.v.name} on {o.listen} (speed x{o.speed:g})\n")
         self.err.flush()
-        period = 1.0 / o.rate
-        next_tel, next_hb = 0.0, 0.0
+        next_at = {name: 0.0 for name in self.ap.rates}
+        next_hb = 0.0
         try:
             while sig.received is None:
                 now = self.clock.now()
@@ -308,20 +389,27 @@ class _Sim:
                 if now >= next_hb:
                     if not self.fault("heartbeat", now):
                         send_heartbeat(
-                            self.conn,
-                            MAV_TYPE_SUBMARINE,
-                            ARDUPILOT,
-                            CUSTOM_MODE_ENABLED,
-                            SUB_MANUAL,
-                        )
+                            self.conn, MAV_TYPE_SUBMARINE, ARDUPILOT, self.ap.base_mode(),
+                            self.ap.mode,
+                        )  # fmt: skip
                         self.out.rows.append((now, "hb", -1, math.nan, self.phys.z, self.phys.w))
                     next_hb = max(next_hb + 1.0, now)
-                if now >= next_tel:
-                    self.telemetry(now)
-                    next_tel = next_tel + period if next_tel + period > now else now + period
-                yield Wait(self.conn, min(next_tel, next_hb, o.duration))
+                for name, hz in self.ap.rates.items():
+                    if hz <= 0.0:
+                        next_at[name] = math.inf
+                        continue
+                    period = 1.0 / hz
+                    nxt = next_at.get(name, now)
+                    if nxt > now + period:  # the rate went up: from now on
+                        nxt = now
+                    if now >= nxt:
+                        self.telemetry(name, now)
+                        nxt = nxt + period if nxt + period > now else now + period
+                    next_at[name] = nxt
+                yield Wait(self.conn, min(min(next_at.values()), next_hb, o.duration))
         finally:
             self.drain()  # what arrived before the stop (the controller's last neutrals)
+            self.out.disarms, self.out.messages = self.ap.disarms, self.ap.messages
             if o.log is not None:
                 write_text_atomic(o.log, self.out.to_csv())
             self.conn.close()
@@ -330,11 +418,20 @@ class _Sim:
 
 
 def _check(opts: SimOptions) -> None:
-    for name, value in (("speed", opts.speed), ("rate", opts.rate)):
+    values = [("speed", opts.speed)] + ([("rate", opts.rate)] if opts.rate is not None else [])
+    for name, value in values:
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"--{name}: must be finite and > 0, got {value!r}")
-    if not (math.isfinite(opts.noise) and opts.noise >= 0.0):
-        raise ValueError(f"--noise: must be finite and >= 0 m, got {opts.noise!r}")
+    for name, value in (
+        ("noise", opts.noise),
+        ("vz-lag", opts.vz_lag),
+        ("vz-noise", opts.vz_noise),
+    ):
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ValueError(f"--{name}: must be finite and >= 0, got {value!r}")
+    for name, value in (("home-alt", opts.home_alt), ("origin-alt", opts.origin_alt)):
+        if not math.isfinite(value):
+            raise ValueError(f"--{name}: must be finite, got {value!r}")
 
 
 def sim_loop(

@@ -266,6 +266,7 @@ def decide(
     fresh: bool,
     u_prev: float,
     use_vz: bool,
+    gain: float = 1.0,
 ) -> Decision:
     """One control period of the bridge: heave rate, controller step, ``z`` command.
 
@@ -288,6 +289,9 @@ def decide(
         the actuator's saturated command.
     use_vz
         Use ``vz`` instead of the estimator.
+    gain
+        The vehicle's pilot gain times ``JS_THR_GAIN`` (:func:`~fuzzysmc.mavlink.mapping.thrust_to_z`):
+        the authority is ``gain`` times the vehicle's thrust limits.
     """
     if use_vz:
         z_m, w_m = depth, vz
@@ -296,7 +300,7 @@ def decide(
     u, sig, st = stepper.step(t, z_m, w_m, *ref)
     if st != "ok":
         return Decision(z_m, w_m, u, sig, Z_NEUTRAL, 0.0, False, "controller_nonfinite")
-    cmd = thrust_to_z(vehicle, u)
+    cmd = thrust_to_z(vehicle, u, gain)
     lo, hi = vehicle.thrust_limits
-    commanded = min(max(u, lo), hi)
+    commanded = min(max(u, gain * lo), gain * hi)
     return Decision(z_m, w_m, u, sig, cmd.z, cmd.thrust, cmd.saturated, "ok", commanded)
