@@ -211,7 +211,7 @@ class _Bridge:
         self.state = VehicleState()
         rho = vehicle.water_density if opts.density is None else opts.density
         self.reader = DepthReader(rho, vehicle.gravity, opts.start_depth)
-        self.raws: dict[str, list[float]] = {}  # raw depth values of the measurement window
+        self.raws: dict[str, list[tuple[float, float]]] = {}  # (s, raw) of the measurement window
         self.measuring = False
         self.gain = 1.0
         self.source: str | None = None  # chosen by the preflight
@@ -274,7 +274,7 @@ class _Bridge:
             return
         source, raw, rate = sample
         if self.measuring:
-            self.raws.setdefault(source, []).append(raw)
+            self.raws.setdefault(source, []).append((now, raw))
         if source != self.source:
             return
         depth = self.reader.depth(source, raw)

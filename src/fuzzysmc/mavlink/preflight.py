@@ -8,9 +8,11 @@ In this order, after the vehicle's first heartbeat (``docs/mavlink.md``, "Prefli
    the measurement window (a request lost while the autopilot boots is asked again);
 2. **mode** (``--set-mode``): ``MAV_CMD_DO_SET_MODE`` every :data:`RETRY` s until the heartbeat
    reports the mode; without the flag the vehicle's mode must be a supported one;
-3. **measurement**: arrivals counted over the window; the depth source chosen (``auto``: the
-   pressure when its stream comes at the rate, else ``relative_alt``) and zeroed, ``relative_alt``
-   checked against the stated start depth, the measured rate checked against the required one,
+3. **measurement**: arrivals counted over the window's second half (after the requests took);
+   the depth source chosen (``auto``: the
+   pressure when its stream comes at the rate, else ``relative_alt``) and zeroed on the same
+   samples (refused when they spread by more than :data:`SPREAD_MAX`), ``relative_alt`` checked
+   against the stated start depth, the measured rate checked against the required one,
    the gain read;
 4. **arming** (``--arm``): ``MAV_CMD_COMPONENT_ARM_DISARM`` every :data:`RETRY` s until the
    heartbeat's armed flag is set (ArduSub refuses while its EKF is not ready); without the flag
@@ -45,13 +47,16 @@ from fuzzysmc.mavlink.mapping import Z_MAX, Z_MIN, z_to_thrust
 if TYPE_CHECKING:
     from fuzzysmc.mavlink.bridge import _Bridge
 
-__all__ = ["RATE_TOLERANCE", "RETRY", "preflight"]
+__all__ = ["RATE_TOLERANCE", "RETRY", "SPREAD_MAX", "preflight"]
 
 RETRY = 1.0
 """s between repeated commands (mode, arming) and stream requests."""
 RATE_TOLERANCE = 0.9
 """The measured rate of the depth stream may be this fraction of the required one (arrival
 jitter over a short window)."""
+SPREAD_MAX = 2.0
+"""m: the largest spread of the depth samples the zero is taken from (ArduSub SITL's pressure
+depth spreads by about 0.5 m at rest)."""
 
 
 def _ack(b: _Bridge, command: int) -> str:
@@ -159,7 +164,9 @@ def _measure(b: _Bridge) -> Loop[bool]:
         b.refuse(f"{STREAM_OF[source]} arrives at {rate:.2f} Hz, below the required "
                  f"{o.min_rate:g} Hz (--min-rate; requested {o.telemetry:g} Hz)")  # fmt: skip
         return False
-    raws = b.raws.get(source, [])
+    # the second half too: what a boot changed first (an altitude of 0 until the EKF has an
+    # origin, then 584 m) is left out of the zero
+    raws = [raw for t, raw in b.raws.get(source, []) if t >= half]
     if not raws:
         b.refuse(f"no {STREAM_OF[source]} sample in the measurement window")
         return False
@@ -172,6 +179,11 @@ def _measure(b: _Bridge) -> Loop[bool]:
                      "--start-depth")  # fmt: skip
             return False
     spread = (max(raws) - min(raws)) / (b.reader.rho_g if source == "scaled_pressure2" else 1.0)
+    if spread > SPREAD_MAX:
+        b.refuse(f"{STREAM_OF[source]} moved by {spread:.3f} m of depth within the last "
+                 f"{0.5 * o.measure:g} s of the measurement window (more than {SPREAD_MAX:g} m): "
+                 "the vehicle must be still at --start-depth")  # fmt: skip
+        return False
     b.reader.zero(source, raws)
     b.source = source
     zeroed = ", zeroed at the start depth" if source in b.reader.zeros else ""

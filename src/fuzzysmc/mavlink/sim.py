@@ -21,7 +21,9 @@ heartbeat and a 100 m depth from system 42, a rover heartbeat from system 43 and
 another component of the vehicle's own system; and physically impossible samples of the vehicle's
 own: ``jump`` reports a depth of :data:`JUMP_DEPTH` (a million metres above the surface), ``deep``
 the true depth plus :data:`DEEP_OFFSET` (a jump below the surface), ``vz`` a ``vz`` alternating
-between ``+`` and ``-`` :data:`VZ_SPIKE` with the true depth.
+between ``+`` and ``-`` :data:`VZ_SPIKE` with the true depth; and the pilot's actions: ``disarm``
+disarms the vehicle (re-armed at the end), ``althold`` switches it to ALT_HOLD (back to MANUAL at
+the end).
 
 The loop reads time only from a clock and yields its waits (:mod:`~fuzzysmc.mavlink.clock`):
 :func:`run_sim` runs it on the wall clock at ``speed``, :func:`sim_loop` hands it to a
@@ -38,6 +40,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from fuzzysmc.mavlink.ardusub import MODES
 from fuzzysmc.mavlink.clock import Loop, TimeSource, Wait, WallClock, drive
 from fuzzysmc.mavlink.link import (
     MAV_TYPE_SUBMARINE,
@@ -69,7 +72,9 @@ __all__ = [
 P_SURFACE = 101325.0
 """Pa: the absolute pressure ``SCALED_PRESSURE2`` reads at the surface."""
 DEPTH_STREAMS = ("GLOBAL_POSITION_INT", "VFR_HUD", "SCALED_PRESSURE2")
-FAULT_KINDS: tuple[str, ...] = ("depth", "heartbeat", "nan", "foreign", "jump", "deep", "vz")
+FAULT_KINDS: tuple[str, ...] = (
+    "depth", "heartbeat", "nan", "foreign", "jump", "deep", "vz", "disarm", "althold",
+)  # fmt: skip
 JUMP_DEPTH = -1.0e6
 """m: the depth the ``jump`` fault reports (above the surface)."""
 DEEP_OFFSET = 50.0
@@ -229,6 +234,7 @@ class _Sim:
         self.vz_state = 0.0  # m/s, the lagged rate
         self.vz_time = 0.0  # s, when it was last updated
         self.regime = "off"  # what drives the thrusters: z, alt_hold or off (disarmed)
+        self.pilot_on: dict[str, bool] = {}  # the pilot's faults in force
 
     def fault(self, kind: str, t: float) -> bool:
         """Whether a fault of ``kind`` is in force at ``t`` (faults count from the first command)."""
@@ -358,6 +364,19 @@ class _Sim:
         self.send_as(43, 1, lambda m: m.heartbeat_send(MAV_TYPE_GROUND_ROVER, 3, 0, 0, 4))
         self.send_as(self.o.system, 99, deep_gpi)
 
+    def pilot(self, now: float) -> None:
+        """The pilot's faults: disarmed / ALT_HOLD while in force, re-armed / MANUAL after."""
+        for kind in ("disarm", "althold"):
+            on = self.fault(kind, now)
+            if on == self.pilot_on.get(kind, False):
+                continue
+            self.catch_up(now)
+            self.pilot_on[kind] = on
+            if kind == "disarm":
+                self.ap.set_armed(not on, now)
+            else:
+                self.ap.set_mode(MODES["ALT_HOLD" if on else "MANUAL"], now, self.phys.z)
+
     def drain(self) -> None:
         """Handle every message waiting on the link."""
         while True:
@@ -385,6 +404,7 @@ class _Sim:
                     break
                 self.drain()
                 now = self.clock.now()
+                self.pilot(now)
                 self.catch_up(now)
                 if now >= next_hb:
                     if not self.fault("heartbeat", now):

@@ -148,22 +148,23 @@ class SimAutopilot:
                                      names.index(name))  # fmt: skip
             return
         if kind == "SET_MODE":
-            self._set_mode(int(msg.custom_mode), t, depth)
+            self.set_mode(int(msg.custom_mode), t, depth)
             return
         if kind != "COMMAND_LONG":
             return
         cmd, result = int(msg.command), _UNSUPPORTED
         if cmd == MAV_CMD_ARM:
-            result = self._arm(msg.param1 > 0.5, t)
+            result = self.set_armed(msg.param1 > 0.5, t)
         elif cmd == MAV_CMD_SET_MODE:
-            result = self._set_mode(int(msg.param2), t, depth)
+            result = self.set_mode(int(msg.param2), t, depth)
         elif cmd == MAV_CMD_SET_MESSAGE_INTERVAL:
             result = self._interval(int(msg.param1), float(msg.param2))
         mav.command_ack_send(cmd, result)
         if result == _FAILED:
             mav.statustext_send(3, b"PreArm: EKF not ready")  # MAV_SEVERITY_ERROR
 
-    def _arm(self, arm: bool, t: float) -> int:
+    def set_armed(self, arm: bool, t: float) -> int:
+        """Arm or disarm at ``t`` (s); the ``MAV_RESULT`` (arming refused before the EKF)."""
         if arm and not self.ekf_ready(t):
             self.messages.append((t, "arming refused: EKF not ready"))
             return _FAILED
@@ -172,7 +173,8 @@ class SimAutopilot:
         self.armed = arm
         return _ACCEPTED
 
-    def _set_mode(self, number: int, t: float, depth: float) -> int:
+    def set_mode(self, number: int, t: float, depth: float) -> int:
+        """Enter the mode ``number`` at ``t`` (s) and ``depth`` (m, ALT_HOLD's target)."""
         if number not in MODES.values():
             return _DENIED
         if number != self.mode:
