@@ -22,6 +22,8 @@ from __future__ import annotations
 import math
 from typing import Any, Literal
 
+from fuzzysmc.vehicles.water import STANDARD_GRAVITY, depth_from_pressure
+
 __all__ = ["DEPTH_SOURCES", "DepthReader", "DepthSource", "STREAM_OF"]
 
 DepthSource = Literal["auto", "scaled_pressure2", "global_position_int", "vfr_hud"]
@@ -41,18 +43,19 @@ class DepthReader:
     Parameters
     ----------
     density, gravity
-        Water density (kg/m³) and gravity (m/s²) of the pressure depth.
+        Water density (kg/m³; ``nan``: unknown, the pressure is then refused) and gravity
+        (m/s²; standard gravity when not finite) of the pressure depth
+        (:func:`fuzzysmc.vehicles.water.depth_from_pressure`).
     start_depth
         The vehicle's depth (m) when the bridge starts (the zero of the pressure).
     """
 
     def __init__(self, density: float, gravity: float, start_depth: float = 0.0) -> None:
-        for name, value in (("density", density), ("gravity", gravity)):
-            if not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"water {name}: must be finite and > 0, got {value!r}")
         if not math.isfinite(start_depth):
             raise ValueError(f"--start-depth: must be finite, got {start_depth!r}")
-        self.rho_g = float(density) * float(gravity)  # Pa/m
+        self.rho = float(density)  # nan: unknown (the pressure cannot be used)
+        self.g = float(gravity) if math.isfinite(gravity) and gravity > 0.0 else STANDARD_GRAVITY
+        self.rho_g = self.rho * self.g  # Pa/m
         self.start_depth = float(start_depth)
         self.zeros: dict[str, float] = {}  # source -> raw value at start_depth (Pa, or m of alt)
 
@@ -82,5 +85,5 @@ class DepthReader:
         if z0 is None:
             return math.nan
         if source == "scaled_pressure2":
-            return self.start_depth + (raw - z0) / self.rho_g
+            return self.start_depth + float(depth_from_pressure(raw, z0, self.rho, self.g))
         return self.start_depth - (raw - z0)  # vfr_hud: altitude, up positive

@@ -5,13 +5,11 @@ first use (``fuzzysmc.extras`` names the extra when it is missing), after select
 (``MAVLINK20=1``, unless the environment says otherwise) and the ``ardupilotmega`` dialect, which
 ArduSub speaks.
 
-Units on the wire (``docs/mavlink.md``): ``GLOBAL_POSITION_INT.relative_alt`` mm and ``vz`` cm/s,
-``VFR_HUD.alt`` m; ArduSub reports altitude, so depth is the negated value.
+Which message the depth comes from, in which units, and how: :mod:`fuzzysmc.mavlink.depth`.
 """
 
 from __future__ import annotations
 
-import math
 import os
 import signal
 from types import FrameType
@@ -22,7 +20,6 @@ __all__ = [
     "MAV_TYPE_SUBMARINE",
     "SignalFlag",
     "StopFlag",
-    "depth_from_message",
     "mavutil",
     "open_link",
     "send_heartbeat",
@@ -77,20 +74,6 @@ def send_heartbeat(
     The defaults (autopilot 8, ``MAV_AUTOPILOT_INVALID``; no mode) are a companion computer's.
     """
     conn.mav.heartbeat_send(mav_type, autopilot, base_mode, custom_mode, 4)  # 4: ACTIVE
-
-
-def depth_from_message(msg: Any) -> tuple[str, float, float] | None:
-    """``(source, depth, rate)`` of a depth-carrying message, else ``None``.
-
-    ``GLOBAL_POSITION_INT``: depth ``-relative_alt / 1000`` (m, positive down) and rate ``vz / 100``
-    (m/s, positive down). ``VFR_HUD``: depth ``-alt`` (m); rate ``nan`` (it carries none).
-    """
-    kind = msg.get_type()
-    if kind == "GLOBAL_POSITION_INT":
-        return ("global_position_int", -float(msg.relative_alt) / 1000.0, float(msg.vz) / 100.0)
-    if kind == "VFR_HUD":
-        return ("vfr_hud", -float(msg.alt), math.nan)
-    return None
 
 
 class StopFlag:

@@ -159,6 +159,10 @@ def _measure(b: _Bridge) -> Loop[bool]:
         source = "scaled_pressure2"
         if rates["SCALED_PRESSURE2"] < need and rates["GLOBAL_POSITION_INT"] >= need:
             source = "global_position_int"
+    if source == "scaled_pressure2" and not (b.reader.rho > 0.0):
+        b.refuse(f"vehicle {b.vehicle.name!r} has no water density for the pressure depth: "
+                 "give --density KG/M3 or another --depth-source")  # fmt: skip
+        return False
     rate = rates[STREAM_OF[source]]
     if not rate >= need:
         b.refuse(f"{STREAM_OF[source]} arrives at {rate:.2f} Hz, below the required "

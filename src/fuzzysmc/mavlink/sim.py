@@ -54,6 +54,9 @@ from fuzzysmc.mavlink.physics import DEFAULT_STEP, HeavePhysics
 from fuzzysmc.mavlink.records import write_text_atomic
 from fuzzysmc.mavlink.sim_autopilot import COMMAND_HOLD, AutopilotOptions, SimAutopilot
 from fuzzysmc.vehicles import Vehicle
+from fuzzysmc.vehicles.water import STANDARD_GRAVITY, WATER_DENSITIES
+
+FRESH = WATER_DENSITIES["fresh"]
 
 __all__ = [
     "COMMAND_HOLD",
@@ -230,7 +233,10 @@ class _Sim:
         if o.rate is not None:
             for name in DEPTH_STREAMS:
                 self.ap.rates[name] = o.rate
-        self.rho_g = vehicle.water_density * vehicle.gravity  # Pa/m
+        # Pa/m; a vehicle file without a water: fresh water, standard gravity
+        rho = vehicle.water_density if math.isfinite(vehicle.water_density) else FRESH
+        g = vehicle.gravity if math.isfinite(vehicle.gravity) else STANDARD_GRAVITY
+        self.rho_g = rho * g
         self.vz_state = 0.0  # m/s, the lagged rate
         self.vz_time = 0.0  # s, when it was last updated
         self.regime = "off"  # what drives the thrusters: z, alt_hold or off (disarmed)
