@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 from fuzzysmc.mavlink.ardusub import (
     CUSTOM_MODE_ENABLED,
@@ -38,16 +38,15 @@ from fuzzysmc.mavlink.ardusub import (
     MODES,
     RESULTS,
     SUPPORTED_MODES,
+    VehicleState,
     mode_name,
 )
 from fuzzysmc.mavlink.clock import Loop
-from fuzzysmc.mavlink.depth import STREAM_OF
+from fuzzysmc.mavlink.depth import STREAM_OF, DepthReader
 from fuzzysmc.mavlink.mapping import Z_MAX, Z_MIN, z_to_thrust
+from fuzzysmc.vehicles import Vehicle
 
-if TYPE_CHECKING:
-    from fuzzysmc.mavlink.bridge import _Bridge
-
-__all__ = ["RATE_TOLERANCE", "RETRY", "SPREAD_MAX", "preflight"]
+__all__ = ["RATE_TOLERANCE", "RETRY", "SPREAD_MAX", "Host", "preflight"]
 
 RETRY = 1.0
 """s between repeated commands (mode, arming) and stream requests."""
@@ -59,17 +58,40 @@ SPREAD_MAX = 2.0
 depth spreads by about 0.5 m at rest)."""
 
 
-def _ack(b: _Bridge, command: int) -> str:
+class Host(Protocol):
+    """What the preflight uses of the bridge (``fuzzysmc.mavlink.bridge``)."""
+
+    o: Any  # BridgeOptions
+    out: Any  # BridgeOutcome
+    conn: Any
+    clock: Any
+    signals: Any
+    state: VehicleState
+    reader: DepthReader
+    vehicle: Vehicle
+    raws: dict[str, list[tuple[float, float]]]
+    measuring: bool
+    source: str | None
+    gain: float
+    sys: int | None
+    comp: int | None
+
+    def event(self, text: str, t: float | None = None) -> None: ...
+    def refuse(self, why: str) -> None: ...
+    def pump(self, until: float) -> Loop[None]: ...
+
+
+def _ack(b: Host, command: int) -> str:
     r = b.state.acks.get(command)
     return "no COMMAND_ACK" if r is None else f"COMMAND_ACK {RESULTS.get(r, r)}"
 
 
-def _command(b: _Bridge, command: int, *params: float) -> None:
+def _command(b: Host, command: int, *params: float) -> None:
     p = [*params, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0][:7]
     b.conn.mav.command_long_send(b.sys, b.comp or 1, command, 0, *p)
 
 
-def _request_streams(b: _Bridge) -> None:
+def _request_streams(b: Host) -> None:
     kinds = ["SCALED_PRESSURE2", "GLOBAL_POSITION_INT"]
     if b.o.depth_source == "vfr_hud":
         kinds.append("VFR_HUD")
@@ -81,7 +103,7 @@ def _request_streams(b: _Bridge) -> None:
 
 
 def _until(
-    b: _Bridge,
+    b: Host,
     what: Callable[[], str],
     done: Callable[[], bool],
     act: Callable[[], None] | None = None,
@@ -104,7 +126,7 @@ def _until(
     return True
 
 
-def _mode(b: _Bridge) -> Loop[bool]:
+def _mode(b: Host) -> Loop[bool]:
     o = b.o
     if o.set_mode is None:
         if not (
@@ -133,7 +155,7 @@ def _mode(b: _Bridge) -> Loop[bool]:
     return ok
 
 
-def _measure(b: _Bridge) -> Loop[bool]:
+def _measure(b: Host) -> Loop[bool]:
     o, st = b.o, b.state
     start = b.clock.now()
     b.measuring = True
@@ -209,7 +231,7 @@ def _measure(b: _Bridge) -> Loop[bool]:
     return not math.isnan(gain)
 
 
-def _arm(b: _Bridge) -> Loop[bool]:
+def _arm(b: Host) -> Loop[bool]:
     st = b.state
     if st.armed:
         return True
@@ -229,7 +251,7 @@ def _arm(b: _Bridge) -> Loop[bool]:
     return ok
 
 
-def preflight(b: _Bridge) -> Loop[bool]:
+def preflight(b: Host) -> Loop[bool]:
     """Run the preflight steps (the module docstring); ``False``: refused or stopped."""
     b.conn.target_system = b.sys
     b.conn.target_component = b.comp if b.comp is not None else 1

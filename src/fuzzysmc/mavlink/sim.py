@@ -75,6 +75,8 @@ __all__ = [
 P_SURFACE = 101325.0
 """Pa: the absolute pressure ``SCALED_PRESSURE2`` reads at the surface."""
 DEPTH_STREAMS = ("GLOBAL_POSITION_INT", "VFR_HUD", "SCALED_PRESSURE2")
+CATCH_UP = 1.0
+"""s: a stream this late restarts its schedule instead of catching up."""
 FAULT_KINDS: tuple[str, ...] = (
     "depth", "heartbeat", "nan", "foreign", "jump", "deep", "vz", "disarm", "althold",
 )  # fmt: skip
@@ -430,7 +432,9 @@ class _Sim:
                         nxt = now
                     if now >= nxt:
                         self.telemetry(name, now)
-                        nxt = nxt + period if nxt + period > now else now + period
+                        # on schedule (a late loop catches up, so the rate holds under load),
+                        # unless more than CATCH_UP s late
+                        nxt = nxt + period if nxt + period > now - CATCH_UP else now + period
                     next_at[name] = nxt
                 yield Wait(self.conn, min(min(next_at.values()), next_hb, o.duration))
         finally:
