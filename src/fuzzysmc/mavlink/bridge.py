@@ -408,6 +408,7 @@ class _Bridge:
         u_prev = 0.0
         failsafe = ""
         reference, t_ref = self.reference, 0.0  # what is flown, and since when (s)
+        handed_back = False  # the vehicle left our hands (disarmed, another mode) since control
         k = 0
         while True:
             t = k * dt
@@ -444,9 +445,13 @@ class _Bridge:
                         "disarmed" if status == "disarmed" else f"in {mode_name(self.state.mode)}"
                     )
                     self.event(f"vehicle {what}: neutral, controller reset")
+                    self.stepper.reset()
+                    self.estimator.reset()
+                    handed_back = True
                 elif status != "ok":
                     self.event(f"failsafe: {status.replace('_', ' ')} -> neutral")
-                elif failsafe in ("disarmed", "mode"):
+                elif handed_back:  # back in our hands (perhaps through a failsafe meanwhile)
+                    handed_back = False
                     if self.reference.is_step and math.isfinite(depth):
                         reference, t_ref = self._rebase(depth), t
                     self.stepper.reset()
