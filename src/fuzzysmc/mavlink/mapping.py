@@ -20,8 +20,15 @@ simulates it: :func:`allocate` is the curve's inverse at ``voltage`` (the one st
 :meth:`fuzzysmc.vehicles.curve.ThrusterCurve.command`, smooth through the dead-band) and
 :func:`z_to_thrust` the curve at ``voltage``. Without ``voltage`` nothing changes.
 
-Assumed on the vehicle: ArduSub in MANUAL mode passes ``z`` linearly to the vertical thrusters
-(pilot gain 100 %, no input shaping), and forward thrust of the vertical T200s pushes down (the
+The pilot gain: ArduSub scales ``z - 500`` by its pilot gain (``PilotGain``, starting at
+``JS_GAIN_DEFAULT``) times ``JS_THR_GAIN`` before the throttle channel, so the thrusters receive
+``c = g (500 - z) / 500`` with ``g`` their product: ``z`` reaches only ``g`` of the full thrust.
+Both functions take ``gain`` (``g``, default 1): :func:`thrust_to_z` divides the command by it
+(saturating at the reduced authority: the thrust of ``c = ±g``), :func:`z_to_thrust`
+multiplies by it, so the map flown is the gain the vehicle reports (``docs/mavlink.md``).
+
+Assumed on the vehicle: ArduSub in MANUAL or STABILIZE passes the scaled ``z`` linearly to the
+vertical thrusters (no input shaping), and forward thrust of the vertical T200s pushes down (the
 vehicle file's ``thruster.max_down`` note). ``docs/mavlink.md`` lists what to check.
 """
 
@@ -81,11 +88,20 @@ def _curve(vehicle: Vehicle, voltage: float | None) -> ThrusterCurve | None:
     return curve_by_name(vehicle.curve)
 
 
-def z_to_thrust(vehicle: Vehicle, z: float, voltage: float | None = None) -> float:
+def _check_gain(gain: float) -> float:
+    if not (math.isfinite(gain) and 0.0 < gain <= 1.0):
+        raise ValueError(f"pilot gain: must be in (0, 1], got {gain!r}")
+    return float(gain)
+
+
+def z_to_thrust(
+    vehicle: Vehicle, z: float, gain: float = 1.0, voltage: float | None = None
+) -> float:
     """Total vertical thrust (N, positive down) of ``vehicle`` for ``MANUAL_CONTROL.z``.
 
-    ``z`` is clamped to ``[0, 1000]``; ``c = (500 - z) / 500`` goes through the vehicle's thrust map,
-    or through its measured curve at ``voltage`` (V) when given (the module docstring).
+    ``z`` is clamped to ``[0, 1000]``; ``c = gain (500 - z) / 500`` goes through the vehicle's
+    thrust map (``gain``: the pilot gain times ``JS_THR_GAIN``, in ``(0, 1]``), or through its
+    measured curve at ``voltage`` (V) when given (the module docstring).
 
     Examples
     --------
@@ -94,20 +110,13 @@ def z_to_thrust(vehicle: Vehicle, z: float, voltage: float | None = None) -> flo
     >>> z_to_thrust(v, 500), round(z_to_thrust(v, 0), 3), round(z_to_thrust(v, 1000), 3)
     (0.0, 205.94, -159.652)
     """
+    g = _check_gain(gain)
     zc = min(max(float(z), Z_MIN), Z_MAX)
-    c = (Z_NEUTRAL - zc) / Z_SPAN
+    c = g * (Z_NEUTRAL - zc) / Z_SPAN
     curve = _curve(vehicle, voltage)
     if curve is not None and voltage is not None:
         return vehicle.n_thrusters * float(curve.thrust_at(c, voltage)) + 0.0
     return float(vehicle.thrust(c)) + 0.0  # + 0.0: no negative zero
-
-
-def _limits(vehicle: Vehicle, voltage: float | None) -> tuple[float, float]:
-    curve = _curve(vehicle, voltage)
-    if curve is None or voltage is None:
-        return vehicle.thrust_limits
-    lo, hi = curve.limits(voltage)
-    return vehicle.n_thrusters * float(lo), vehicle.n_thrusters * float(hi)
 
 
 def allocate(
@@ -130,8 +139,13 @@ def allocate(
     return u / hi if u >= 0.0 else u / -lo
 
 
-def thrust_to_z(vehicle: Vehicle, thrust: float, voltage: float | None = None) -> ZCommand:
+def thrust_to_z(
+    vehicle: Vehicle, thrust: float, gain: float = 1.0, voltage: float | None = None
+) -> ZCommand:
     """The ``MANUAL_CONTROL.z`` of a total vertical ``thrust`` request (N, positive down).
+
+    ``gain`` (in ``(0, 1]``) is the vehicle's pilot gain times ``JS_THR_GAIN``: the request is
+    then saturated to ``gain`` times the limits and ``z = 500 - 500 c / gain``.
 
     The request is saturated to the vehicle's limits (``Vehicle.thrust_limits``), allocated
     linearly, ``c = u / D`` down and ``u / U`` up (the module docstring), and rounded to the
@@ -151,11 +165,16 @@ def thrust_to_z(vehicle: Vehicle, thrust: float, voltage: float | None = None) -
     >>> cmd = thrust_to_z(v, 10.0, voltage=14.8)  # the T200 curve's inverse, to the step of z
     >>> cmd.z, round(cmd.thrust, 2)
     (415, 9.89)
+    >>> thrust_to_z(v, 1000.0, gain=0.5).z, round(thrust_to_z(v, 1000.0, gain=0.5).thrust, 2)
+    (0, 96.11)
     """
+    g = _check_gain(gain)
     if not math.isfinite(thrust):
         return ZCommand(Z_NEUTRAL, 0.0, False)
-    lo, hi = _limits(vehicle, voltage)
+    lo = z_to_thrust(vehicle, Z_MAX, g, voltage)  # the reduced authority at this gain
+    hi = z_to_thrust(vehicle, Z_MIN, g, voltage)
     saturated = thrust > hi or thrust < lo
-    z = int(round(Z_NEUTRAL - Z_SPAN * allocate(vehicle, thrust, voltage)))
+    c = min(max(allocate(vehicle, thrust, voltage) / g, -1.0), 1.0)
+    z = int(round(Z_NEUTRAL - Z_SPAN * c))
     z = min(max(z, Z_MIN), Z_MAX)
-    return ZCommand(z, z_to_thrust(vehicle, z, voltage), saturated)
+    return ZCommand(z, z_to_thrust(vehicle, z, g, voltage), saturated)
