@@ -171,8 +171,10 @@ def thrust_to_z(
     g = _check_gain(gain)
     if not math.isfinite(thrust):
         return ZCommand(Z_NEUTRAL, 0.0, False)
-    lo = z_to_thrust(vehicle, Z_MAX, g, voltage)  # the reduced authority at this gain
-    hi = z_to_thrust(vehicle, Z_MIN, g, voltage)
+    if _curve(vehicle, voltage) is None:  # the reduced authority at this gain
+        lo, hi = (g * limit for limit in vehicle.thrust_limits)
+    else:
+        lo, hi = z_to_thrust(vehicle, Z_MAX, g, voltage), z_to_thrust(vehicle, Z_MIN, g, voltage)
     saturated = thrust > hi or thrust < lo
     c = min(max(allocate(vehicle, thrust, voltage) / g, -1.0), 1.0)
     z = int(round(Z_NEUTRAL - Z_SPAN * c))
