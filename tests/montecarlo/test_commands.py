@@ -16,8 +16,8 @@ from typing import Any
 import pytest
 
 import fuzzysmc
+from fuzzysmc.cli.montecarlo import add_parsers, main
 from fuzzysmc.montecarlo import make_study, read_results
-from fuzzysmc.montecarlo.commands import add_parsers, main
 from fuzzysmc.montecarlo.evaluate import FLOAT_METRICS
 
 
@@ -159,12 +159,12 @@ def test_ctrl_c_then_resume(small_toml: Path, tmp_path: Path) -> None:
         str(out),
         "--no-report",
     ]
-    # `python -m fuzzysmc.montecarlo.commands ARGV`, with Ctrl-C handling restored in case this test
+    # `python -m fuzzysmc.cli.montecarlo ARGV`, with Ctrl-C handling restored in case this test
     # runs in a background job (which starts its children with SIGINT ignored)
     boot = (
         "import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
         f"sys.argv = ['fuzzysmc'] + {argv!r}; "
-        "runpy.run_module('fuzzysmc.montecarlo.commands', run_name='__main__', alter_sys=True)"
+        "runpy.run_module('fuzzysmc.cli.montecarlo', run_name='__main__', alter_sys=True)"
     )
     cmd = [sys.executable, "-c", boot]
     proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
@@ -194,7 +194,7 @@ def test_ctrl_c_then_resume(small_toml: Path, tmp_path: Path) -> None:
 
 def test_summary_says_how_and_where_runs_fail() -> None:
     """The CLI line names the failure kinds and the sampled parameter they concentrate at."""
-    from fuzzysmc.montecarlo.commands import failure_text
+    from fuzzysmc.cli.montecarlo import failure_text
 
     d = {
         "failures": {"diverged": 9, "never_reached": 0, "saturated": 1},

@@ -26,8 +26,8 @@ Output directory::
 The package: :mod:`~fuzzysmc.suite.definition` (scenarios, controllers, the studies),
 :mod:`~fuzzysmc.suite.orchestration` (running them), :mod:`~fuzzysmc.suite.leaderboard` (its
 statistics, from :mod:`fuzzysmc.stats`), :mod:`~fuzzysmc.suite.rendering` (Markdown, CSV),
-:mod:`~fuzzysmc.suite.plots` (figures), :mod:`~fuzzysmc.suite.outputs` (writing them) and
-:mod:`~fuzzysmc.suite.command` (``fuzzysmc suite``).
+:mod:`~fuzzysmc.suite.plots` (figures) and :mod:`~fuzzysmc.suite.outputs` (writing them); the
+command ``fuzzysmc suite`` is :mod:`fuzzysmc.cli.suite`.
 
 Examples
 --------
@@ -40,7 +40,6 @@ Examples
 10
 """
 
-from fuzzysmc.suite.command import add_parser, resume_command, run
 from fuzzysmc.suite.definition import (
     BASELINE,
     DEFAULT_RUNS,
@@ -69,13 +68,10 @@ __all__ = [
     "SuiteError",
     "SuiteInterrupted",
     "SuiteOutcome",
-    "add_parser",
     "build_leaderboard",
     "leaderboard_csv",
     "leaderboard_markdown",
     "overview_markdown",
-    "resume_command",
-    "run",
     "run_suite",
     "suite_controllers",
 ]

@@ -2,7 +2,7 @@
 
 Each handler takes the parsed arguments and returns the exit code: 0 ok, 2 bad input (scenario,
 arguments, output directory), 1 internal error, 130 interrupted (the finished chunks are kept and the
-message says how to resume). ``python -m fuzzysmc.montecarlo.commands montecarlo ...`` runs them
+message says how to resume). ``python -m fuzzysmc.cli.montecarlo montecarlo ...`` runs them
 without the main CLI.
 """
 
@@ -340,7 +340,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m fuzzysmc.montecarlo.commands {montecarlo,report} ...``."""
+    """``python -m fuzzysmc.cli.montecarlo {montecarlo,report} ...``."""
     parser = argparse.ArgumentParser(prog="fuzzysmc")
     sub = parser.add_subparsers(dest="command", required=True)
     add_parsers(sub)

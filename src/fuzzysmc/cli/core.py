@@ -208,7 +208,7 @@ def build_parser() -> argparse.ArgumentParser:
     from fuzzysmc import export
 
     export.add_parser(sub, parents=[common])
-    from fuzzysmc import cli_fis
+    from fuzzysmc.cli import fis as cli_fis
 
     cli_fis.add_parser(sub, parents=[common])
     _add_extension_commands(sub, common)
@@ -217,23 +217,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_extension_commands(sub: Any, common: argparse.ArgumentParser) -> None:
     """Subcommands implemented beside the CLI (Monte Carlo studies, the scenario suite)."""
-    from fuzzysmc import suite
-    from fuzzysmc.montecarlo import commands
+    from fuzzysmc.cli import montecarlo as commands
+    from fuzzysmc.cli import suite
 
     suite.add_parser(sub, parents=[common])
-    from fuzzysmc import cli_vehicles
+    from fuzzysmc.cli import vehicles as cli_vehicles
 
     cli_vehicles.register(sub, parents=[common])
-    from fuzzysmc import cli_new
+    from fuzzysmc.cli import new as cli_new
 
     cli_new.register(sub, parents=[common])
-    from fuzzysmc import cli_mavlink
+    from fuzzysmc.cli import mavlink as cli_mavlink
 
     cli_mavlink.register(sub, parents=[common])
-    from fuzzysmc import cli_tune
+    from fuzzysmc.cli import tune as cli_tune
 
     cli_tune.register(sub, parents=[common])
-    from fuzzysmc import cli_design
+    from fuzzysmc.cli import design as cli_design
 
     cli_design.register(sub, parents=[common])
     before = set(sub.choices)
@@ -278,7 +278,7 @@ def _load(args: argparse.Namespace) -> Any:
 def cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc list``."""
     import fuzzysmc
-    from fuzzysmc.cli_vehicles import write_vehicle_list
+    from fuzzysmc.cli.vehicles import write_vehicle_list
 
     if args.vehicles:
         write_vehicle_list(out, heading=False)
@@ -288,7 +288,7 @@ def cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     for name, desc in names.items():
         out.write(f"{name:<{width}}  {desc}\n")
     write_vehicle_list(out)
-    from fuzzysmc.cli_new import write_locations
+    from fuzzysmc.cli.new import write_locations
 
     write_locations(out)
     return EXIT_OK
