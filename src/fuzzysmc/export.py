@@ -38,12 +38,9 @@ Examples
 
 from __future__ import annotations
 
-import argparse
 import os
 import re
-import sys
 from pathlib import Path
-from typing import Any, TextIO
 
 from fuzzysmc import cbackend
 from fuzzysmc._version import __version__
@@ -60,20 +57,19 @@ from fuzzysmc.plan import run_spec
 from fuzzysmc.plants.actuator import Actuator
 from fuzzysmc.plants.depth import DepthPlant
 from fuzzysmc.plants.disturbance import Disturbance
-from fuzzysmc.rundir import RunDirError, atomic_dir, base_manifest, scenario_toml, write_json
+from fuzzysmc.rundir import atomic_dir, base_manifest, scenario_toml, write_json
 from fuzzysmc.runtime import RuntimeNotFound, find_source_dir, is_runtime, source_dir
-from fuzzysmc.scenario import KINDS, Scenario, ScenarioError, load_scenario, parse_override
+from fuzzysmc.scenario import KINDS, Scenario
 
 __all__ = [
     "EXPORT_KIND",
     "MAX_NOISE_SAMPLES",
     "ExportError",
     "NoiseMode",
-    "add_parser",
     "c_identifier_problem",
+    "default_name",
     "export_c",
     "find_runtime",
-    "run",
 ]
 
 EXPORT_KIND = "fuzzysmc.export"
@@ -117,7 +113,8 @@ def c_identifier_problem(name: str) -> str | None:
     return None
 
 
-def _default_name(scenario_name: str) -> str:
+def default_name(scenario_name: str) -> str:
+    """The C symbol prefix of a scenario name: an identifier (``paper_case1`` stays itself)."""
     name = re.sub(r"[^A-Za-z0-9_]", "_", scenario_name).strip("_") or "controller"
     if name[0].isdigit():
         name = "c_" + name
@@ -306,7 +303,7 @@ def export_c(
     """
     if noise not in ("data", "off"):
         raise ExportError(f"noise must be 'data' or 'off', not {noise!r}")
-    sym = _default_name(scenario.name) if name is None else name
+    sym = default_name(scenario.name) if name is None else name
     problem = c_identifier_problem(sym)
     if problem is not None:
         raise ExportError(f"name: {problem}")
@@ -347,83 +344,3 @@ def export_c(
         )
         write_json(tmp / "manifest.json", manifest)
     return [dest / f for f in sorted([*texts, "manifest.json"])]
-
-
-def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
-    """Add the ``export-c`` subcommand to an argparse ``subparsers`` object (``kwargs`` go to
-    ``subparsers.add_parser``, e.g. ``parents=``); its handler is :func:`run`."""
-    p: argparse.ArgumentParser = subparsers.add_parser(
-        "export-c",
-        help="export the controller as C data for the fsmc runtime, with a closed-loop demo",
-        description="Write the scenario's controller as C99 data (<name>_config.h/.c, every symbol "
-        "prefixed with <name>_), a closed-loop demo main_<name>.c printing CSV "
-        "t,z,w,u,s,lam,gamma,k, and a CMakeLists.txt that builds both against the runtime. The "
-        "demo's output matches `fuzzysmc run SCENARIO --backend python`.",
-        epilog="examples:\n  fuzzysmc export-c paper_case1_fsmc_all --out build/ap --name ap\n"
-        "  cmake -S build/ap -B build/ap/build && cmake --build build/ap/build\n"
-        "  build/ap/build/main_ap > ap.csv\n",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        **kwargs,
-    )
-    p.add_argument("scenario", metavar="SCENARIO", help="shipped scenario name or .toml file")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override any scenario key (dotted path; the value is read as TOML); repeatable",
-    )
-    p.add_argument(
-        "--out", type=Path, default=None, help="output directory (default: export/<name>)"
-    )
-    p.add_argument(
-        "--name", default=None, help="C symbol prefix (default: the scenario name as an identifier)"
-    )
-    p.add_argument(
-        "--no-noise",
-        action="store_true",
-        help="demo without disturbance noise (compare with disturbance.sigma=0)",
-    )
-    p.add_argument(
-        "--runtime",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="runtime sources the CMakeLists uses by default (default: found automatically)",
-    )
-    p.set_defaults(func=run)
-    return p
-
-
-def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None) -> int:
-    """Handler of ``fuzzysmc export-c``: 0 on success, 2 on bad input (one ``error:`` line)."""
-    out = sys.stdout if out is None else out
-    err = sys.stderr if err is None else err
-    try:
-        overrides = dict(parse_override(o) for o in getattr(args, "overrides", []) or [])
-        sc = load_scenario(args.scenario, overrides=overrides or None)
-        name = args.name if args.name is not None else _default_name(sc.name)
-        dest = args.out if args.out is not None else Path("export") / name
-        files = export_c(
-            sc,
-            dest,
-            name,
-            noise="off" if getattr(args, "no_noise", False) else "data",
-            runtime_dir=getattr(args, "runtime", None),
-        )
-    except ScenarioError as exc:
-        head = f"{exc.source}: " if exc.source else ""
-        err.write(f"error: {head}{'; '.join(exc.problems)}\n")
-        return 2
-    except (ExportError, RunDirError) as exc:
-        err.write(f"error: {exc}\n")
-        return 2
-    out.write(f"exported {sc.controller.label} of {sc.name} as '{name}' into {dest}:\n")
-    for f in files:
-        out.write(f"  {f}\n")
-    out.write(
-        f"build: cmake -S {dest} -B {dest}/build && cmake --build {dest}/build && "
-        f"{dest}/build/main_{name} > {name}.csv\n"
-    )
-    return 0

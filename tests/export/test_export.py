@@ -15,8 +15,9 @@ import numpy as np
 import pytest
 
 import fuzzysmc
+from fuzzysmc.cli.export_c import register
 from fuzzysmc.design import design
-from fuzzysmc.export import ExportError, add_parser, c_identifier_problem, export_c, find_runtime
+from fuzzysmc.export import ExportError, c_identifier_problem, export_c, find_runtime
 from fuzzysmc.export_text import c_real
 from fuzzysmc.result import Result
 from fuzzysmc.scenario.vehicle import thruster_actuator
@@ -416,7 +417,7 @@ def test_existing_directories(tmp_path: Path) -> None:
 
 def _cli(argv: list[str]) -> tuple[int, str, str]:
     parser = argparse.ArgumentParser(prog="fuzzysmc")
-    add_parser(parser.add_subparsers(dest="command"))
+    register(parser.add_subparsers(dest="command"))
     args = parser.parse_args(argv)
     out, err = io.StringIO(), io.StringIO()
     code = args.func(args, out, err)

@@ -16,7 +16,8 @@ from typing import Any
 import pytest
 
 import fuzzysmc
-from fuzzysmc.cli.montecarlo import add_parsers, main
+from fuzzysmc.cli import main
+from fuzzysmc.cli.montecarlo import register
 from fuzzysmc.montecarlo import make_study, read_results
 from fuzzysmc.montecarlo.evaluate import FLOAT_METRICS
 
@@ -25,14 +26,14 @@ def test_parsers_plug_into_a_cli() -> None:
     import argparse
 
     parser = argparse.ArgumentParser(prog="fuzzysmc")
-    add_parsers(parser.add_subparsers(dest="command"))
+    register(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["montecarlo", "x", "--runs", "5", "--controllers", "a,b", "--resume"])
     assert args.runs == 5 and args.controllers == ["a", "b"] and args.resume
-    assert callable(args.handler)
+    assert callable(args.func)
     with pytest.raises(SystemExit):
         parser.parse_args(["montecarlo", "x", "--workers", "2", "--scheduler", "tcp://h:1"])
     args = parser.parse_args(["report", "d", "--resamples", "500"])
-    assert args.resamples == 500 and callable(args.handler)
+    assert args.resamples == 500 and callable(args.func)
 
 
 def test_study_report_and_rebuild(small_toml: Path, tmp_path: Path, capsys: Any) -> None:
@@ -159,12 +160,12 @@ def test_ctrl_c_then_resume(small_toml: Path, tmp_path: Path) -> None:
         str(out),
         "--no-report",
     ]
-    # `python -m fuzzysmc.cli.montecarlo ARGV`, with Ctrl-C handling restored in case this test
+    # `python -m fuzzysmc.cli ARGV`, with Ctrl-C handling restored in case this test
     # runs in a background job (which starts its children with SIGINT ignored)
     boot = (
         "import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
         f"sys.argv = ['fuzzysmc'] + {argv!r}; "
-        "runpy.run_module('fuzzysmc.cli.montecarlo', run_name='__main__', alter_sys=True)"
+        "runpy.run_module('fuzzysmc.cli', run_name='__main__', alter_sys=True)"
     )
     cmd = [sys.executable, "-c", boot]
     proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)

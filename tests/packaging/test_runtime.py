@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 
 import fuzzysmc
-from fuzzysmc import export, runtime
+from fuzzysmc import runtime
 from fuzzysmc.__main__ import main as module_main
+from fuzzysmc.cli import export_c
 
 CMAKE = shutil.which("cmake")
 CC = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
@@ -60,7 +61,7 @@ def test_missing_runtime_is_reported(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def _export_args(tmp_path: Path, **extra: object) -> argparse.Namespace:
     parser = argparse.ArgumentParser()
-    export.add_parser(parser.add_subparsers())
+    export_c.register(parser.add_subparsers())
     argv = ["export-c", "paper_case1_fsmc_all", "--out", str(tmp_path / "ap"), "--name", "ap"]
     for key, value in extra.items():
         argv += [f"--{key}", str(value)]
@@ -70,7 +71,7 @@ def _export_args(tmp_path: Path, **extra: object) -> argparse.Namespace:
 def test_export_without_runtime_exits_2(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(runtime, "find_source_dir", lambda: None)
     out, err = io.StringIO(), io.StringIO()
-    assert export.run(_export_args(tmp_path), out, err) == 2
+    assert export_c.cmd_export_c(_export_args(tmp_path), out, err) == 2
     assert err.getvalue().startswith("error: the export could not be built: ")
     assert "runtime sources are missing" in err.getvalue()
     assert not (tmp_path / "ap").exists()
@@ -80,13 +81,13 @@ def test_export_without_runtime_exits_2(tmp_path: Path, monkeypatch: pytest.Monk
 def test_export_with_a_wrong_runtime_exits_2(tmp_path: Path) -> None:
     out, err = io.StringIO(), io.StringIO()
     args = _export_args(tmp_path, runtime=tmp_path)
-    assert export.run(args, out, err) == 2
+    assert export_c.cmd_export_c(args, out, err) == 2
     assert "is not an fsmc runtime source directory" in err.getvalue()
 
 
 def test_export_points_at_the_found_runtime(tmp_path: Path) -> None:
     out, err = io.StringIO(), io.StringIO()
-    assert export.run(_export_args(tmp_path), out, err) == 0, err.getvalue()
+    assert export_c.cmd_export_c(_export_args(tmp_path), out, err) == 0, err.getvalue()
     text = (tmp_path / "ap" / "CMakeLists.txt").read_text()
     assert f'set(FSMC_RUNTIME_DIR "{runtime.source_dir().as_posix()}"' in text
 

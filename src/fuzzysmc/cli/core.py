@@ -1,110 +1,42 @@
-"""The ``fuzzysmc`` command line: a thin layer over the public API.
+"""The core commands: ``list``, ``validate``, ``run``, ``compare`` and ``reproduce``.
 
-Every subcommand is a thin handler over the public API; ``fuzzysmc --help`` lists them and
-``fuzzysmc CMD --help`` explains one (the extension commands register themselves from their own
-modules: ``cli_fis``, ``cli_vehicles``, ``suite``, ``montecarlo``).
-
-Exit codes: ``0`` success, ``2`` bad input (malformed scenario, bad ``--set``, missing or foreign
-directory, an output directory in use or that must not be replaced, a work limit, a filesystem
-error, unavailable backend), ``1`` internal error, ``130`` interrupted. User errors print
-``error: ...`` lines on stderr without a traceback; ``--debug`` shows the traceback of internal errors.
-Outputs are written atomically under the output directory's lock: an error or Ctrl-C leaves no
-half-written directory. See ``docs/cli.md`` ("Output rules").
+Registered by :mod:`fuzzysmc.cli` (:func:`register`); each handler is a thin layer over the public
+API in ``fuzzysmc/__init__.py``.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import sys
-import traceback
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli import options
+from fuzzysmc.cli.options import (
+    EXIT_OK,
+    EXIT_USAGE,
+    add_backend,
+    add_no_figures,
+    add_set,
+    formatter,
+)
 from fuzzysmc.errors import CommandError
 
-__all__ = ["CLIError", "main"]
-
-EXIT_OK = 0
-EXIT_INTERNAL = 1
-EXIT_USAGE = 2
-EXIT_INTERRUPTED = 130
+__all__ = ["cmd_compare", "cmd_list", "cmd_reproduce", "cmd_run", "cmd_validate", "register"]
 
 
-CLIError = CommandError  # the commands' user error (fuzzysmc.errors), under its old name
-
-
-_EPILOG = """\
-examples:
-  fuzzysmc list
-  fuzzysmc validate paper_case2_fsmc_all
-  fuzzysmc run paper_case1_smc --set disturbance.sigma=0 --set controller.k=30 --out runs/a
-  fuzzysmc compare runs/a runs/b --out runs/a_vs_b
-  fuzzysmc reproduce --out results/paper --seeds 5
-
-exit codes: 0 ok, 2 bad input (including an output directory in use or that must not be
-replaced, a work limit, a filesystem error), 1 internal error, 130 interrupted.
-"""
-
-
-def _formatter(prog: str) -> argparse.HelpFormatter:
-    return argparse.RawDescriptionHelpFormatter(prog, max_help_position=30, width=100)
-
-
-def _add_set(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override any scenario key (dotted path; the value is read as TOML, e.g. 30, inf, "
-        "'tanh'); repeatable",
-    )
-
-
-def _add_backend(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--backend",
-        choices=("auto", "python", "c"),
-        default="auto",
-        help="simulation backend (default: auto, which picks c when it is built)",
-    )
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``fuzzysmc`` (exposed for documentation and tests)."""
-    from fuzzysmc import __version__
-
-    parser = argparse.ArgumentParser(
-        prog="fuzzysmc",
-        description="Sliding mode control with fuzzy tuning for AUV depth control: run scenarios, "
-        "compare runs and reproduce the paper.",
-        epilog=_EPILOG,
-        formatter_class=_formatter,
-    )
-    parser.add_argument("--version", action="version", version=f"fuzzysmc {__version__}")
-    parser.add_argument(
-        "--debug", action="store_true", help="show the traceback of internal errors"
-    )
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument(
-        "--debug",
-        action="store_true",
-        default=argparse.SUPPRESS,
-        help="show the traceback of internal errors",
-    )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-
+def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
+    """Add ``list``, ``validate``, ``run``, ``compare`` and ``reproduce`` to the subparsers."""
+    common = list(parents)
     p = sub.add_parser(
         "list",
         help="list the shipped scenarios and vehicles",
         description="List the shipped scenarios and vehicles with a one-line description each "
         "(--vehicles: the vehicles only).",
         epilog="examples:\n  fuzzysmc list\n  fuzzysmc list --vehicles\n",
-        formatter_class=_formatter,
-        parents=[common],
+        formatter_class=formatter,
+        parents=common,
     )
     p.add_argument(
         "--vehicles", action="store_true", help="only the vehicles, each with what it is"
@@ -119,11 +51,11 @@ def build_parser() -> argparse.ArgumentParser:
         "(exit 0 unless --strict).",
         epilog="examples:\n  fuzzysmc validate paper_case2_fsmc_all\n"
         "  fuzzysmc validate my.toml --set controller.k=40 --strict\n",
-        formatter_class=_formatter,
-        parents=[common],
+        formatter_class=formatter,
+        parents=common,
     )
     p.add_argument("scenario", metavar="SCENARIO", help="shipped scenario name or .toml file")
-    _add_set(p)
+    add_set(p)
     p.add_argument("--strict", action="store_true", help="treat warnings as errors (exit 2)")
     p.set_defaults(func=cmd_validate)
 
@@ -135,14 +67,14 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="examples:\n  fuzzysmc run paper_case1_smc\n"
         "  fuzzysmc run paper_case1_smc --set disturbance.sigma=0 --set controller.k=30 "
         "--out runs/quiet\n  fuzzysmc run my.toml --set simulation.t_final=20 --no-figures\n",
-        formatter_class=_formatter,
-        parents=[common],
+        formatter_class=formatter,
+        parents=common,
     )
     p.add_argument("scenario", metavar="SCENARIO", help="shipped scenario name or .toml file")
-    _add_set(p)
+    add_set(p)
     p.add_argument("--out", type=Path, help="run directory (default: runs/<scenario name>)")
-    _add_backend(p)
-    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    add_backend(p)
+    add_no_figures(p)
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser(
@@ -153,12 +85,12 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="example:\n  fuzzysmc run paper_case1_smc --out runs/smc\n"
         "  fuzzysmc run paper_case1_fsmc_all --out runs/fsmc\n"
         "  fuzzysmc compare runs/smc runs/fsmc --out runs/smc_vs_fsmc\n",
-        formatter_class=_formatter,
-        parents=[common],
+        formatter_class=formatter,
+        parents=common,
     )
     p.add_argument("runs", nargs="+", type=Path, metavar="RUN_DIR", help="run directories")
     p.add_argument("--out", type=Path, required=True, help="output directory")
-    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    add_no_figures(p)
     p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser(
@@ -169,8 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
         "index.md into --out.",
         epilog="examples:\n  fuzzysmc reproduce\n  fuzzysmc reproduce --out /tmp/paper --seeds 10\n"
         "  fuzzysmc reproduce --set disturbance.sigma=0 --seeds 1 --out /tmp/quiet\n",
-        formatter_class=_formatter,
-        parents=[common],
+        formatter_class=formatter,
+        parents=common,
     )
     p.add_argument(
         "--out",
@@ -192,7 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="S",
         help="seed of realisation 0; realisation i uses S + i (default: 1)",
     )
-    _add_set(p)
+    add_set(p)
     p.add_argument(
         "--t-final",
         type=float,
@@ -200,58 +132,10 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="SECONDS",
         help="shorten every run's horizon (smoke tests; changes the numbers)",
     )
-    _add_backend(p)
-    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    add_backend(p)
+    add_no_figures(p)
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=cmd_reproduce)
-
-    from fuzzysmc import export
-
-    export.add_parser(sub, parents=[common])
-    from fuzzysmc.cli import fis as cli_fis
-
-    cli_fis.add_parser(sub, parents=[common])
-    _add_extension_commands(sub, common)
-    return parser
-
-
-def _add_extension_commands(sub: Any, common: argparse.ArgumentParser) -> None:
-    """Subcommands implemented beside the CLI (Monte Carlo studies, the scenario suite)."""
-    from fuzzysmc.cli import montecarlo as commands
-    from fuzzysmc.cli import suite
-
-    suite.add_parser(sub, parents=[common])
-    from fuzzysmc.cli import vehicles as cli_vehicles
-
-    cli_vehicles.register(sub, parents=[common])
-    from fuzzysmc.cli import new as cli_new
-
-    cli_new.register(sub, parents=[common])
-    from fuzzysmc.cli import mavlink as cli_mavlink
-
-    cli_mavlink.register(sub, parents=[common])
-    from fuzzysmc.cli import tune as cli_tune
-
-    cli_tune.register(sub, parents=[common])
-    from fuzzysmc.cli import design as cli_design
-
-    cli_design.register(sub, parents=[common])
-    before = set(sub.choices)
-    commands.add_parsers(sub)
-    for name in sorted(set(sub.choices) - before):
-        handler = sub.choices[name].get_default("handler")
-        if handler is not None:
-            sub.choices[name].set_defaults(func=_adapt(handler))
-
-
-def _adapt(handler: Any) -> Any:
-    """A ``handler(args) -> int`` as a ``func(args, out, err) -> int``."""
-
-    def func(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-        code: int = handler(args)
-        return code
-
-    return func
 
 
 # --------------------------------------------------------------------------------------------------
@@ -259,20 +143,12 @@ def _adapt(handler: Any) -> Any:
 # --------------------------------------------------------------------------------------------------
 
 
-def _overrides(items: Sequence[str]) -> dict[str, Any]:
-    from fuzzysmc.scenario import parse_override
-
-    out: dict[str, Any] = {}
-    for item in items:
-        key, value = parse_override(item)
-        out[key] = value
-    return out
-
-
 def _load(args: argparse.Namespace) -> Any:
     import fuzzysmc
 
-    return fuzzysmc.load_scenario(args.scenario, overrides=_overrides(args.overrides) or None)
+    return fuzzysmc.load_scenario(
+        args.scenario, overrides=options.overrides(args.overrides) or None
+    )
 
 
 def cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -320,7 +196,7 @@ def cmd_validate(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     )
     from fuzzysmc.scenario.files import scenario_assumptions
 
-    for line in scenario_assumptions(args.scenario, _overrides(args.overrides)):
+    for line in scenario_assumptions(args.scenario, options.overrides(args.overrides)):
         out.write(f"  {line}\n")
     return EXIT_OK
 
@@ -339,7 +215,7 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from fuzzysmc.scenario import resolve_scenario_path
     from fuzzysmc.tables import METRIC_LABELS, metric_text
 
-    overrides = _overrides(args.overrides)
+    overrides = options.overrides(args.overrides)
     sc = fuzzysmc.load_scenario(args.scenario, overrides=overrides or None)
     for w in _warnings(sc):
         err.write(f"warning: {w}\n")
@@ -466,19 +342,21 @@ def cmd_reproduce(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from fuzzysmc.tables import verdict_lines
 
     if args.seeds < 1:
-        raise CLIError(f"--seeds: must be >= 1, got {args.seeds}")
+        raise CommandError(f"--seeds: must be >= 1, got {args.seeds}")
     if args.root_seed < 0:
-        raise CLIError(f"--root-seed: must be >= 0, got {args.root_seed}")
+        raise CommandError(f"--root-seed: must be >= 0, got {args.root_seed}")
     if args.t_final is not None and not (math.isfinite(args.t_final) and args.t_final > 0):
-        raise CLIError(f"--t-final: must be a positive number of seconds, got {args.t_final}")
-    overrides = _overrides(args.overrides)
+        raise CommandError(f"--t-final: must be a positive number of seconds, got {args.t_final}")
+    overrides = options.overrides(args.overrides)
     if args.t_final is not None:  # the study's scenarios share the paper's time grid
         try:
             fuzzysmc.load_scenario(
                 "paper_case1_smc", overrides={**overrides, "simulation.t_final": args.t_final}
             )
         except ScenarioError as exc:
-            raise CLIError(*(f"--t-final {args.t_final:g}: {p}" for p in exc.problems)) from None
+            raise CommandError(
+                *(f"--t-final {args.t_final:g}: {p}" for p in exc.problems)
+            ) from None
     cfg = StudyConfig(
         n_seeds=args.seeds,
         root_seed=args.root_seed,
@@ -511,79 +389,3 @@ def cmd_reproduce(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     for line in verdict_lines(res.headline):
         out.write(f"  {line}\n")
     return EXIT_OK
-
-
-# --------------------------------------------------------------------------------------------------
-# Entry point
-# --------------------------------------------------------------------------------------------------
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit code (the console script exits with it).
-
-    Parameters
-    ----------
-    argv
-        Arguments without the program name; default ``sys.argv[1:]``.
-    """
-    from fuzzysmc import outfile
-    from fuzzysmc.cbackend import CBackendUnavailable
-    from fuzzysmc.limits import WorkLimitError
-    from fuzzysmc.rundir import RunDirError
-    from fuzzysmc.scenario import ScenarioError
-
-    args_list = list(sys.argv[1:] if argv is None else argv)
-    out, err = sys.stdout, sys.stderr
-    parser = build_parser()
-    try:
-        args = parser.parse_args(args_list)
-    except SystemExit as exc:  # --help, --version, or a usage error (argparse printed it)
-        status = exc.code
-        return status if isinstance(status, int) else (EXIT_OK if status is None else EXIT_USAGE)
-    if args.command is None:
-        parser.print_help(err)
-        return EXIT_USAGE
-    args.argv = args_list
-    try:
-        with outfile.session():  # what an earlier command (in this process) wrote is not its own
-            code: int = args.func(args, out, err)
-        return code
-    except ScenarioError as exc:
-        head = f"{exc.source}: " if exc.source else ""
-        if len(exc.problems) > 1:
-            err.write(f"error: {head}{len(exc.problems)} problems\n")
-            head = ""
-        for problem in exc.problems:
-            err.write(f"error: {head}{problem}\n")
-        return EXIT_USAGE
-    except (CLIError, RunDirError, CBackendUnavailable, WorkLimitError) as exc:
-        lines = exc.lines if isinstance(exc, CLIError) else [str(exc)]
-        for line in lines:
-            err.write(f"error: {line}\n")
-        return EXIT_USAGE
-    except OSError as exc:  # permission, not a directory, no space...: the path and the reason
-        where = exc.filename if exc.filename is not None else "output"
-        err.write(f"error: {where}: {exc.strerror or exc}\n")
-        return EXIT_USAGE
-    except KeyboardInterrupt:
-        err.write("\ninterrupted: nothing was written\n")
-        return EXIT_INTERRUPTED
-    except Exception as exc:  # an internal error: one line, traceback only with --debug
-        from fuzzysmc.extras import missing_extra
-
-        hint = missing_extra(exc)  # an optional dependency (an extra) is not installed
-        if hint is not None:
-            err.write(f"error: {args.command}: {hint}\n")
-            return EXIT_USAGE
-        if args.debug:
-            traceback.print_exc(file=err)
-        err.write(
-            f"fuzzysmc: internal error: {type(exc).__name__}: {exc}"
-            + ("" if args.debug else " (re-run with --debug for the traceback)")
-            + "\n"
-        )
-        return EXIT_INTERNAL
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,6 +1,6 @@
 """``fuzzysmc design VEHICLE``: a consistent starting design written as a scenario TOML.
 
-Registered by ``fuzzysmc.cli`` (:func:`register`); user errors print ``error: ...`` on stderr and
+Registered by :mod:`fuzzysmc.cli` (:func:`register`); user errors print ``error: ...`` on stderr and
 return exit code 2 (no traceback). The output file is written under the single-file output rule
 (:mod:`fuzzysmc.outfile`); without ``--out`` the scenario goes to stdout.
 """
@@ -12,13 +12,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.options import EXIT_OK, EXIT_USAGE, add_force
 from fuzzysmc.design import CONTROLLERS, DesignError, design
-from fuzzysmc.outfile import FORCE_HELP, write_text
+from fuzzysmc.outfile import write_text
 from fuzzysmc.vehicles import VehicleError
 
 __all__ = ["cmd_design", "register"]
-
-EXIT_USAGE = 2
 
 
 def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
@@ -54,7 +53,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="water density: fresh, sea or kg/m^3 (default: the vehicle file's)",
     )
     p.add_argument("--out", type=Path, default=None, metavar="FILE", help="scenario TOML to write")
-    p.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(p)
     p.set_defaults(func=cmd_design)
 
 
@@ -78,7 +77,7 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return EXIT_USAGE
     if args.out is None:
         out.write(d.text)
-        return 0
+        return EXIT_OK
     target: Path = args.out
     write_text(target, d.text, force=args.force, inputs=[args.vehicle])  # OutputFileError: 2
     out.write(
@@ -86,4 +85,4 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"{d.w_terminal:.4g} m/s), K {d.k:.4g} N (Theorem 1 needs {d.k_required:.4g} N), "
         f"phi {d.phi:.4g} m/s\nwater: {d.water}\nwrote {target}\n"
     )
-    return 0
+    return EXIT_OK

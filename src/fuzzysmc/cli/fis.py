@@ -13,16 +13,17 @@ the line and the item (exit code 2). ``FILE`` may also name a shipped tuner: ``p
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.options import EXIT_OK, EXIT_USAGE, add_force
 from fuzzysmc.fuzzy import gain_system, intercept_system, slope_system
 from fuzzysmc.fuzzy.figure import plot_system
 from fuzzysmc.fuzzy.io import FisFormatError, read, write
-from fuzzysmc.outfile import FORCE_HELP, claim
+from fuzzysmc.outfile import claim
 
-__all__ = ["add_parser", "load_system"]
+__all__ = ["cmd_convert", "cmd_plot", "cmd_show", "load_system", "register"]
 
 _SUFFIXES = ".fll, .fis (read and written), .fcl (written)"
 
@@ -43,9 +44,10 @@ def load_system(spec: str) -> Any:
     return read(spec)  # no such file, a directory, a FIFO, a device: said by read()
 
 
-def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
-    """Add ``fis`` (with ``convert``, ``show``, ``plot``) to an argparse ``subparsers`` object."""
-    p: argparse.ArgumentParser = subparsers.add_parser(
+def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
+    """Add ``fis`` (with ``convert``, ``show``, ``plot``) to the ``fuzzysmc`` subparsers."""
+    parents = list(parents)
+    p: argparse.ArgumentParser = sub.add_parser(
         "fis",
         help="fuzzy systems in fuzzylite FLL, MATLAB .fis and FCL: convert, show, plot",
         description="Read and write the tuners' fuzzy systems in the formats of other tools: "
@@ -55,23 +57,24 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         "  fuzzysmc fis convert slope.fll slope.fis\n  fuzzysmc fis show slope.fis\n"
         "  fuzzysmc fis plot slope.fll --out slope.png\n",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        **kwargs,
+        parents=parents,
     )
-    parents = kwargs.get("parents", [])
-    sub = p.add_subparsers(dest="fis_command", metavar="ACTION", required=True)
-    c = sub.add_parser(
+    actions = p.add_subparsers(dest="fis_command", metavar="ACTION", required=True)
+    c = actions.add_parser(
         "convert", help="convert between formats (from the suffixes)", parents=parents
     )
     c.add_argument(
         "input", metavar="IN", help="a .fll or .fis file, or preset:slope|intercept|gain"
     )
     c.add_argument("output", metavar="OUT", type=Path, help=f"the file to write ({_SUFFIXES})")
-    c.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(c)
     c.set_defaults(func=cmd_convert)
-    s = sub.add_parser("show", help="print variables, terms, rules and checks", parents=parents)
+    s = actions.add_parser("show", help="print variables, terms, rules and checks", parents=parents)
     s.add_argument("file", metavar="FILE", help="a .fll or .fis file, or preset:NAME")
     s.set_defaults(func=cmd_show)
-    g = sub.add_parser("plot", help="memberships and output surface (PNG or SVG)", parents=parents)
+    g = actions.add_parser(
+        "plot", help="memberships and output surface (PNG or SVG)", parents=parents
+    )
     g.add_argument("file", metavar="FILE", help="a .fll or .fis file, or preset:NAME")
     g.add_argument(
         "--out",
@@ -79,9 +82,8 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         default=None,
         help="figure file, .png or .svg (default: FILE's stem.png)",
     )
-    g.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(g)
     g.set_defaults(func=cmd_plot)
-    return p
 
 
 def _inputs(spec: str) -> list[str]:
@@ -90,7 +92,7 @@ def _inputs(spec: str) -> list[str]:
 
 def _fail(err: TextIO, exc: Exception) -> int:
     err.write(f"error: {exc}\n")
-    return 2
+    return EXIT_USAGE
 
 
 def cmd_convert(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -105,7 +107,7 @@ def cmd_convert(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     out.write(
         f"wrote {system.name} ({len(system.inputs)} inputs, {system.n_rules} rules) to {path}\n"
     )
-    return 0
+    return EXIT_OK
 
 
 def _describe(system: Any) -> list[str]:
@@ -137,7 +139,7 @@ def cmd_show(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     except FisFormatError as exc:
         return _fail(err, exc)
     out.write("\n".join(_describe(system)) + "\n")
-    return 0
+    return EXIT_OK
 
 
 def cmd_plot(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -151,7 +153,7 @@ def cmd_plot(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         target = Path(f"{stem}.png")
     if target.suffix.lower() not in (".png", ".svg"):
         err.write(f"error: --out {target}: the figure must be a .png or .svg file\n")
-        return 2
+        return EXIT_USAGE
     try:
         claim(target, force=args.force, inputs=_inputs(args.file))
         system = load_system(args.file)
@@ -160,6 +162,6 @@ def cmd_plot(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return _fail(err, exc)
     except OSError as exc:
         err.write(f"error: {target}: cannot write: {exc}\n")
-        return 2
+        return EXIT_USAGE
     out.write(f"wrote {path}\n")
-    return 0
+    return EXIT_OK

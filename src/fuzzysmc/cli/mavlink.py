@@ -1,6 +1,6 @@
 """Command-line commands of the MAVLink deployment: ``mavlink`` and ``mavlink-sim``.
 
-Wired into ``fuzzysmc.cli`` by :func:`register`. User errors print ``error: ...`` lines on stderr
+Registered by :mod:`fuzzysmc.cli` (:func:`register`). User errors print ``error: ...`` lines on stderr
 and return exit code 2 (no traceback); a missing ``pymavlink`` names the ``mavlink`` extra (through
 ``fuzzysmc.extras``). Exit codes of ``mavlink``: 0 at ``--duration``, 3 stopped by a failsafe, 130
 on SIGINT, 143 on SIGTERM (after sending neutral). The contract: ``docs/mavlink.md``.
@@ -15,16 +15,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.options import add_force, add_set, formatter, overrides
 from fuzzysmc.errors import CommandError
-from fuzzysmc.outfile import FORCE_HELP, claim
+from fuzzysmc.outfile import claim
 
 __all__ = ["cmd_mavlink", "cmd_mavlink_sim", "register"]
 
 _STEPPER_TEXT = {"c": "C runtime", "python": "Python reference"}
-
-
-def _formatter(prog: str) -> argparse.HelpFormatter:
-    return argparse.RawDescriptionHelpFormatter(prog, max_help_position=30, width=100)
 
 
 def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
@@ -43,7 +40,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "  fuzzysmc mavlink rov5.toml --connect udpin:0.0.0.0:14550 --target 2 "
         "--max-depth 4 --log dive.csv\n"
         "exit codes: 0 done, 2 usage, 3 failsafe stop, 130 SIGINT, 143 SIGTERM\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     p.add_argument("scenario", metavar="SCENARIO", help="shipped scenario name or .toml file")
@@ -76,7 +73,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="FILE",
         help="summary (metrics, events, counters) as JSON",
     )
-    p.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(p)
     p.add_argument("--arm", action="store_true", help="arm the vehicle (never without this)")
     p.add_argument(
         "--set-mode",
@@ -162,14 +159,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="the controller and the heave-rate estimator: c, the C runtime through the binding, "
         "as simulated (default); python, the Python references",
     )
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario key (repeatable)",
-    )
+    add_set(p, "override a scenario key (repeatable)")
     p.set_defaults(func=cmd_mavlink)
 
     p = sub.add_parser(
@@ -182,7 +172,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "  fuzzysmc mavlink-sim bluerov2_heavy --listen udpin:127.0.0.1:14660\n"
         "  fuzzysmc mavlink-sim bluerov2_heavy --listen udpin:127.0.0.1:14660 --speed 10 "
         "--noise 0 --fault depth@20+2\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     p.add_argument("vehicle", metavar="VEHICLE", help="shipped vehicle name or .toml file")
@@ -228,7 +218,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="FILE",
         help="CSV of every command received and telemetry sent",
     )
-    p.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(p)
     p.set_defaults(func=cmd_mavlink_sim)  # fmt: skip
 
 
@@ -306,7 +296,6 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     import fuzzysmc
     from fuzzysmc.mavlink import BridgeOptions, run_bridge
     from fuzzysmc.mavlink.records import write_text_atomic
-    from fuzzysmc.scenario import parse_override
 
     _finite_positive("--rate", args.rate)
     _finite_positive("--duration", args.duration, allow_inf=True)
@@ -324,8 +313,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if path is not None:  # before the flight: a refusal comes first
             inputs = [args.scenario, *([args.vehicle] if args.vehicle else [])]
             claim(path, force=args.force, inputs=inputs, option=option)
-    overrides = dict(parse_override(item) for item in args.overrides)
-    sc = fuzzysmc.load_scenario(args.scenario, overrides=overrides or None)
+    sc = fuzzysmc.load_scenario(args.scenario, overrides=overrides(args.overrides) or None)
     vehicle = _vehicle(args.vehicle)
     dt = 1.0 / args.rate
     if abs(sc.simulation.dt - dt) > 1e-9 * dt:

@@ -1,9 +1,8 @@
-"""The ``montecarlo`` and ``report`` subcommands (wired into ``fuzzysmc.cli`` by :func:`add_parsers`).
+"""``fuzzysmc montecarlo`` and ``fuzzysmc report``: Monte Carlo studies (:mod:`fuzzysmc.montecarlo`).
 
-Each handler takes the parsed arguments and returns the exit code: 0 ok, 2 bad input (scenario,
-arguments, output directory), 1 internal error, 130 interrupted (the finished chunks are kept and the
-message says how to resume). ``python -m fuzzysmc.cli.montecarlo montecarlo ...`` runs them
-without the main CLI.
+Registered by :mod:`fuzzysmc.cli` (:func:`register`). Each handler returns the exit code: 0 ok, 2
+bad input (scenario, arguments, output directory), 1 internal error, 130 interrupted (the finished
+chunks are kept and the message says how to resume).
 """
 
 from __future__ import annotations
@@ -13,8 +12,21 @@ import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
+from fuzzysmc.cli import options
+from fuzzysmc.cli.options import (
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    add_backend,
+    add_force,
+    add_resume,
+    add_set,
+    add_workers,
+    int_at_least,
+    name_list,
+)
+from fuzzysmc.cli.options import EXIT_USAGE as EXIT_INPUT
 from fuzzysmc.extras import missing_extra
 from fuzzysmc.limits import WorkLimitError, check_memory, run_bytes
 from fuzzysmc.montecarlo.engine import StudyInterrupted, run_study
@@ -25,28 +37,11 @@ from fuzzysmc.montecarlo.store import StudyDirError, read_results
 from fuzzysmc.montecarlo.summary import write_report
 from fuzzysmc.numtext import number_text
 from fuzzysmc.rundir import RunDirError, output_lock
-from fuzzysmc.scenario import ScenarioError, load_scenario, parse_override
+from fuzzysmc.scenario import ScenarioError, load_scenario
 
-__all__ = ["add_parsers", "cmd_montecarlo", "cmd_report", "main", "resume_command"]
+__all__ = ["cmd_montecarlo", "cmd_report", "register", "resume_command"]
 
-EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
-
-
-def _controllers(text: str) -> list[str]:
-    names = [n.strip() for n in text.split(",")]
-    if not all(names):
-        raise argparse.ArgumentTypeError(f"expected NAME[,NAME...], got {text!r}")
-    return names
-
-
-def _nonneg_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {v}")
-    return v
+_nonneg_int = int_at_least(0)
 
 
 def _pos_int(text: str) -> int:
@@ -56,12 +51,9 @@ def _pos_int(text: str) -> int:
     return v
 
 
-def add_parsers(subparsers: Any) -> None:
-    """Add ``montecarlo`` and ``report`` to an ``argparse`` subparsers object.
-
-    Each parser sets ``handler`` (a function of the namespace returning the exit code).
-    """
-    p = subparsers.add_parser(
+def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
+    """Add ``montecarlo`` and ``report`` to the ``fuzzysmc`` subparsers."""
+    p = sub.add_parser(
         "montecarlo",
         help="Monte Carlo robustness study (locally or on a Dask cluster)",
         description=(
@@ -82,46 +74,35 @@ def add_parsers(subparsers: Any) -> None:
             "\nexit codes: 0 ok, 2 bad input, 1 internal error, 130 interrupted (resume hint printed)."
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
+        parents=list(parents),
     )
     p.add_argument("scenario", help="shipped scenario name or path to a .toml file")
     p.add_argument("--runs", type=_pos_int, help="number of runs (default: montecarlo.runs)")
     p.add_argument(
         "--controllers",
-        type=_controllers,
+        type=name_list,
         metavar="A,B,...",
         help="declared controllers to run, in this order (default: all)",
     )
-    where = p.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers",
+    add_workers(
+        p,
         type=_nonneg_int,
-        metavar="W",
-        help="worker processes of the local cluster (default: one per CPU; 0 = no Dask)",
-    )
-    where.add_argument(
-        "--scheduler", metavar="ADDRESS", help="run on an existing cluster (tcp://host:8786)"
+        workers_help="worker processes of the local cluster (default: one per CPU; 0 = no Dask)",
+        scheduler_help="run on an existing cluster (tcp://host:8786)",
     )
     p.add_argument(
         "--out", type=Path, metavar="DIR", help="study directory (default: results/montecarlo/NAME)"
     )
-    p.add_argument("--resume", action="store_true", help="complete the study held in --out")
-    p.add_argument(
-        "--force",
-        action="store_true",
-        help="replace the study held in --out (another study, or this one from scratch); only the "
+    add_resume(p, "complete the study held in --out")
+    add_force(
+        p,
+        "replace the study held in --out (another study, or this one from scratch); only the "
         "files a study writes are deleted",
     )
     p.add_argument("--seed", type=_nonneg_int, metavar="S", help="root seed (montecarlo.seed)")
     p.add_argument("--chunk-size", type=_nonneg_int, metavar="K", help="runs per chunk")
-    p.add_argument("--backend", choices=("auto", "python", "c"), help="simulation backend")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario key (TOML value), e.g. simulation.t_final=20",
-    )
+    add_backend(p, default=None, help="simulation backend")
+    add_set(p, "override a scenario key (TOML value), e.g. simulation.t_final=20")
     p.add_argument(
         "--replay",
         type=_nonneg_int,
@@ -130,9 +111,9 @@ def add_parsers(subparsers: Any) -> None:
     )
     p.add_argument("--no-report", action="store_true", help="skip summary and plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(handler=cmd_montecarlo)
+    p.set_defaults(func=cmd_montecarlo)
 
-    r = subparsers.add_parser(
+    r = sub.add_parser(
         "report",
         help="rebuild a Monte Carlo study's summary and plots from its table",
         description="Rebuild summary.json, summary.md, plots/ and worst/ from DIR/results.parquet.",
@@ -144,16 +125,17 @@ def add_parsers(subparsers: Any) -> None:
             "  fuzzysmc report results/montecarlo/montecarlo_paper/results.parquet --no-plots"
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
+        parents=list(parents),
     )
     r.add_argument("dir", type=Path, metavar="DIR", help="study directory (or its results.parquet)")
     r.add_argument("--resamples", type=_pos_int, help="bootstrap resamples")
     r.add_argument("--bootstrap-seed", type=_nonneg_int, help="bootstrap seed")
     r.add_argument("--no-plots", action="store_true", help="skip the figures")
-    r.set_defaults(handler=cmd_report)
+    r.set_defaults(func=cmd_report)
 
 
-def _err(msg: str) -> None:
-    print(f"fuzzysmc: error: {msg}", file=sys.stderr)
+def _err(err: TextIO, msg: str) -> None:
+    print(f"fuzzysmc: error: {msg}", file=err)
 
 
 def resume_command(study: Any, out_dir: Path) -> str:
@@ -179,10 +161,10 @@ def resume_command(study: Any, out_dir: Path) -> str:
     return shlex.join(parts)
 
 
-def cmd_montecarlo(args: argparse.Namespace) -> int:
-    """Handler of ``fuzzysmc montecarlo``."""
+def cmd_montecarlo(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``fuzzysmc montecarlo``."""
     try:
-        overrides = dict(parse_override(o) for o in args.overrides)
+        overrides = options.overrides(args.overrides)
         sc = load_scenario(args.scenario, overrides=overrides or None)
         study = make_study(
             sc,
@@ -197,33 +179,33 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         runs_key = "--runs" if args.runs is not None else "montecarlo.runs"
         check_study_limits(study, runs_key, report=not args.no_report)
     except ScenarioError as exc:
-        _err(str(exc))
+        _err(err, str(exc))
         return EXIT_INPUT
     except Exception as exc:  # the C backend requested but missing, or the mc extra, for two
         hint = missing_extra(exc)
-        _err(f"montecarlo: {hint}" if hint is not None else str(exc))
+        _err(err, f"montecarlo: {hint}" if hint is not None else str(exc))
         return EXIT_INPUT
     if args.replay is not None:
         name = args.controllers[0] if args.controllers else None
-        sys.stdout.write(replay_toml(study, args.replay, name))
+        out.write(replay_toml(study, args.replay, name))
         return EXIT_OK
     out_dir: Path = args.out or Path("results") / "montecarlo" / study.base.name
     print(
         f"montecarlo: {study.runs} runs x {len(study.controllers)} controllers "
         f"({', '.join(study.controller_names)}; baseline {study.baseline}), {study.n_chunks} "
         f"chunks of {study.chunk_size}, backend {study.backend} -> {out_dir}",
-        file=sys.stderr,
+        file=err,
     )
     command = ["fuzzysmc", *getattr(args, "argv", sys.argv[1:])]
     try:
         with output_lock(out_dir, command=command):  # held through the study and its report
-            return _study_and_report(study, out_dir, args)
+            return _study_and_report(study, out_dir, args, err)
     except RunDirError as exc:  # the lock is held by another command, or cannot be created
-        _err(str(exc))
+        _err(err, str(exc))
         return EXIT_INPUT
 
 
-def _study_and_report(study: Any, out_dir: Path, args: argparse.Namespace) -> int:
+def _study_and_report(study: Any, out_dir: Path, args: argparse.Namespace, err: TextIO) -> int:
     try:
         outcome = run_study(
             study,
@@ -235,20 +217,20 @@ def _study_and_report(study: Any, out_dir: Path, args: argparse.Namespace) -> in
             force=getattr(args, "force", False),
         )
     except (StudyDirError, RunDirError) as exc:
-        _err(str(exc))
+        _err(err, str(exc))
         return EXIT_INPUT
     except OSError as exc:
-        _err(f"{exc.filename or out_dir}: {exc.strerror or exc}")
+        _err(err, f"{exc.filename or out_dir}: {exc.strerror or exc}")
         return EXIT_INPUT
     except StudyInterrupted as exc:
         print(
             f"\ninterrupted: {exc.done} of {exc.total} chunks are saved in {exc.out_dir}; "
             f"resume with:\n  {resume_command(study, out_dir)}",
-            file=sys.stderr,
+            file=err,
         )
         return EXIT_INTERRUPTED
     except KeyboardInterrupt:  # before the study started
-        print("\ninterrupted", file=sys.stderr)
+        print("\ninterrupted", file=err)
         return EXIT_INTERRUPTED
     done = outcome.runs_computed * len(study.controllers)
     rate = done / outcome.seconds if outcome.seconds > 0 and done else 0.0
@@ -256,40 +238,40 @@ def _study_and_report(study: Any, out_dir: Path, args: argparse.Namespace) -> in
         f"montecarlo: {outcome.computed} chunks computed, {outcome.reused} reused, "
         f"{done} simulations in {outcome.seconds:.1f} s ({rate:.1f} runs x controllers/s, "
         f"{outcome.engine}); table {outcome.table}",
-        file=sys.stderr,
+        file=err,
     )
     if not args.no_report:
-        code = _report(out_dir, plots=True)
+        code = _report(out_dir, err, plots=True)
         if code:
             return code
     return EXIT_OK
 
 
 def _report(
-    path: Path, *, plots: bool, resamples: int | None = None, seed: int | None = None
+    path: Path, err: TextIO, *, plots: bool, resamples: int | None = None, seed: int | None = None
 ) -> int:
     where = path if path.is_dir() else path.parent
     if not where.is_dir():  # a report never creates directories
-        _err(f"{path}: no results table (no such directory)")
+        _err(err, f"{path}: no results table (no such directory)")
         return EXIT_INPUT
     try:
         _check_report_limits(path, resamples)
         with output_lock(where):
             summary = write_report(path, plots=plots, resamples=resamples, seed=seed)
     except (StudyDirError, ScenarioError, RunDirError, WorkLimitError) as exc:
-        _err(str(exc))
+        _err(err, str(exc))
         return EXIT_INPUT
     except OSError as exc:
-        _err(f"{exc.filename or where}: {exc.strerror or exc}")
+        _err(err, f"{exc.filename or where}: {exc.strerror or exc}")
         return EXIT_INPUT
     for c, d in summary["controllers"].items():
         iae = d["metrics"]["iae"]["mean"]
         print(
             f"  {c:>16}: failure rate {d['failure_rate']:.3f}{failure_text(d)}, mean IAE "
             f"{number_text(iae, 4)} m s",
-            file=sys.stderr,
+            file=err,
         )
-    print(f"report: {where / 'summary.md'}", file=sys.stderr)
+    print(f"report: {where / 'summary.md'}", file=err)
     return EXIT_OK
 
 
@@ -332,29 +314,11 @@ def check_study_limits(study: Any, runs_key: str, *, report: bool = True) -> Non
         _check_bootstrap("montecarlo.bootstrap.resamples", int(boot.get("resamples", 0)))
 
 
-def cmd_report(args: argparse.Namespace) -> int:
-    """Handler of ``fuzzysmc report``."""
+def cmd_report(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``fuzzysmc report``."""
     return _report(
-        args.dir, plots=not args.no_plots, resamples=args.resamples, seed=args.bootstrap_seed
+        args.dir, err, plots=not args.no_plots, resamples=args.resamples, seed=args.bootstrap_seed
     )
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m fuzzysmc.cli.montecarlo {montecarlo,report} ...``."""
-    parser = argparse.ArgumentParser(prog="fuzzysmc")
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_parsers(sub)
-    args = parser.parse_args(argv)
-    try:
-        code: int = args.handler(args)
-    except KeyboardInterrupt:
-        print("\ninterrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
-    return code
-
-
-if __name__ == "__main__":
-    sys.exit(main())
 
 
 def failure_text(d: dict[str, Any]) -> str:

@@ -1,6 +1,6 @@
 """``fuzzysmc new``: an editable copy of a shipped scenario, and where the shipped files are.
 
-Registered by ``fuzzysmc.cli`` (:func:`register`); :func:`write_locations` adds the folders of the
+Registered by :mod:`fuzzysmc.cli` (:func:`register`); :func:`write_locations` adds the folders of the
 shipped TOML files to ``fuzzysmc list``. The copy keeps the source's comments, takes the new name,
 is validated before it is written, and is written atomically; an existing file is kept unless
 ``--force``.
@@ -15,19 +15,14 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from fuzzysmc.outfile import FORCE_HELP, write_text
+from fuzzysmc.cli.options import EXIT_OK, EXIT_USAGE, add_force, formatter
+from fuzzysmc.outfile import write_text
 from fuzzysmc.scenario import parse_scenario, resolve_scenario_path, shipped_dir
 
 __all__ = ["cmd_new", "new_scenario_text", "register", "write_locations"]
 
-EXIT_OK = 0
-EXIT_USAGE = 2
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 _NAME_LINE = re.compile(r'^name\s*=\s*"(?:[^"\\]|\\.)*"[ \t]*(#.*)?$', re.MULTILINE)
-
-
-def _formatter(prog: str) -> argparse.HelpFormatter:
-    return argparse.RawDescriptionHelpFormatter(prog, max_help_position=30, width=100)
 
 
 def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
@@ -41,7 +36,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         epilog="examples:\n  fuzzysmc new my_case --from paper_case1_smc\n"
         "  fuzzysmc new deep --from paper_case2_fsmc_all --out scenarios/deep.toml\n"
         "  fuzzysmc run my_case.toml\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     p.add_argument("name", metavar="NAME", help="name of the new scenario (letters, digits, _-.)")
@@ -53,7 +48,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="shipped scenario name or .toml file to copy (default: paper_case1_smc)",
     )
     p.add_argument("--out", type=Path, help="file to write (default: NAME.toml here)")
-    p.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(p)
     p.set_defaults(func=cmd_new)
 
 

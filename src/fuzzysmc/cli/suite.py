@@ -1,16 +1,27 @@
-"""The ``fuzzysmc suite`` command: its arguments and its exit codes."""
+"""``fuzzysmc suite``: every controller on the realism scenario suite (:mod:`fuzzysmc.suite`).
+
+Registered by :mod:`fuzzysmc.cli` (:func:`register`); exit codes: 0 done, 2 bad input (``error:``
+lines), 130 interrupted (the command that resumes is printed).
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
 import shlex
-import sys
 import textwrap
-from collections.abc import Callable
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.options import (
+    add_backend,
+    add_resume,
+    add_set,
+    add_workers,
+    int_at_least,
+    name_list,
+)
 from fuzzysmc.rundir import RunDirError, output_lock
 from fuzzysmc.suite.definition import (
     DEFAULT_RUNS,
@@ -27,31 +38,7 @@ from fuzzysmc.suite.definition import (
 )
 from fuzzysmc.suite.orchestration import run_suite
 
-__all__ = [
-    "add_parser",
-    "resume_command",
-    "run",
-]
-
-
-def _names(text: str) -> list[str]:
-    names = [n.strip() for n in text.split(",")]
-    if not all(names):
-        raise argparse.ArgumentTypeError(f"expected NAME[,NAME...], got {text!r}")
-    return names
-
-
-def _int(lo: int) -> Callable[[str], int]:
-    def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-        if v < lo:
-            raise argparse.ArgumentTypeError(f"must be >= {lo}, got {v}")
-        return v
-
-    return parse
+__all__ = ["cmd_suite", "register", "resume_command"]
 
 
 def _seconds(text: str) -> float:
@@ -64,12 +51,11 @@ def _seconds(text: str) -> float:
     return v
 
 
-def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
-    """Add the ``suite`` subcommand to an argparse ``subparsers`` object (``kwargs`` go to
-    ``subparsers.add_parser``, e.g. ``parents=``); its handler is :func:`run`."""
+def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
+    """Add ``suite`` to the ``fuzzysmc`` subparsers."""
     keys = ", ".join(k for k, _ in SUITE_SCENARIOS)
     names = ", ".join(n for n, _ in SUITE_CONTROLLERS)
-    p: argparse.ArgumentParser = subparsers.add_parser(
+    p: argparse.ArgumentParser = sub.add_parser(
         "suite",
         help="every controller on the realism scenario suite: Monte Carlo studies and a leaderboard",
         description=textwrap.fill(
@@ -101,11 +87,11 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         "  fuzzysmc suite --vehicles remus100,bluerov2_heavy --out results/suite_vehicles\n\n"
         "exit codes: 0 ok, 2 bad input, 1 internal error, 130 interrupted.\n",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        **kwargs,
+        parents=list(parents),
     )
     p.add_argument(
         "--runs",
-        type=_int(1),
+        type=int_at_least(1),
         default=DEFAULT_RUNS,
         metavar="N",
         help=f"sampled runs per scenario (default: {DEFAULT_RUNS})",
@@ -117,30 +103,26 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         metavar="DIR",
         help="output directory (default: results/suite)",
     )
-    p.add_argument("--resume", action="store_true", help="complete the suite held in --out")
-    p.add_argument("--scenarios", type=_names, metavar="A,B,...", help="subset of the scenarios")
+    add_resume(p, "complete the suite held in --out")
+    p.add_argument("--scenarios", type=name_list, metavar="A,B,...", help="subset of the scenarios")
     p.add_argument(
-        "--controllers", type=_names, metavar="A,B,...", help="subset of the controllers"
+        "--controllers", type=name_list, metavar="A,B,...", help="subset of the controllers"
     )
     p.add_argument(
         "--vehicles",
-        type=_names,
+        type=name_list,
         metavar="A,B,...",
         help="only the scenarios of these vehicles (default: every vehicle)",
     )
-    where = p.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers",
-        type=_int(0),
-        metavar="W",
-        help="worker processes of a local Dask cluster (default: one per CPU; 0 = no Dask)",
-    )
-    where.add_argument(
-        "--scheduler", metavar="ADDRESS", help="run on an existing Dask cluster (tcp://host:8786)"
+    add_workers(
+        p,
+        type=int_at_least(0),
+        workers_help="worker processes of a local Dask cluster (default: one per CPU; 0 = no Dask)",
+        scheduler_help="run on an existing Dask cluster (tcp://host:8786)",
     )
     p.add_argument(
         "--seed",
-        type=_int(0),
+        type=int_at_least(0),
         default=DEFAULT_SEED,
         metavar="S",
         help=f"root seed (default: {DEFAULT_SEED})",
@@ -151,25 +133,14 @@ def add_parser(subparsers: Any, **kwargs: Any) -> argparse.ArgumentParser:
         metavar="SECONDS",
         help="shorten every run's horizon (smoke tests; changes the numbers)",
     )
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a key of every scenario (TOML value); repeatable",
+    add_set(p, "override a key of every scenario (TOML value); repeatable")
+    add_backend(
+        p, help="simulation backend (default: auto = c when it runs every controller of a scenario)"
     )
-    p.add_argument(
-        "--backend",
-        choices=("auto", "python", "c"),
-        default="auto",
-        help="simulation backend (default: auto = c when it runs every controller of a scenario)",
-    )
-    p.add_argument("--chunk-size", type=_int(1), metavar="K", help="runs per chunk")
+    p.add_argument("--chunk-size", type=int_at_least(1), metavar="K", help="runs per chunk")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--quiet", action="store_true", help="no progress output")
-    p.set_defaults(func=run)
-    return p
+    p.set_defaults(func=cmd_suite)
 
 
 def resume_command(args: argparse.Namespace) -> str:
@@ -197,10 +168,8 @@ def resume_command(args: argparse.Namespace) -> str:
     return shlex.join(parts)
 
 
-def run(args: argparse.Namespace, out: TextIO | None = None, err: TextIO | None = None) -> int:
-    """Handler of ``fuzzysmc suite``: 0 done, 2 bad input (``error:`` lines), 130 interrupted."""
-    out = out if out is not None else sys.stdout
-    err = err if err is not None else sys.stderr
+def cmd_suite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``fuzzysmc suite``: 0 done, 2 bad input (``error:`` lines), 130 interrupted."""
     try:
         with output_lock(args.out):  # held for the whole suite
             outcome = run_suite(

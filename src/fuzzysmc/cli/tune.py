@@ -1,7 +1,7 @@
-"""Command-line commands of tuning: ``tune`` and ``tune-suite`` (registered by ``fuzzysmc.cli``).
+"""Command-line commands of tuning: ``tune`` and ``tune-suite`` (:mod:`fuzzysmc.tune`).
 
-User errors print ``error: ...`` lines on stderr and return exit code 2 (no traceback); a missing
-``tune`` extra names it. This module does not import ``fuzzysmc.cli`` (no import cycle).
+Registered by :mod:`fuzzysmc.cli` (:func:`register`). User errors print ``error: ...`` lines on
+stderr and return exit code 2 (no traceback); a missing ``tune`` extra names it.
 """
 
 from __future__ import annotations
@@ -13,13 +13,19 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.options import (
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_USAGE,
+    add_backend,
+    add_no_figures,
+    add_resume,
+    add_workers,
+    formatter,
+)
 from fuzzysmc.errors import CommandError
 
 __all__ = ["cmd_tune", "cmd_tune_suite", "register"]
-
-
-def _formatter(prog: str) -> argparse.HelpFormatter:
-    return argparse.RawDescriptionHelpFormatter(prog, max_help_position=30, width=100)
 
 
 def _common(p: argparse.ArgumentParser) -> None:
@@ -66,18 +72,14 @@ def _common(p: argparse.ArgumentParser) -> None:
         help="optimiser (default: cmaes, nsga2 with several objectives)",
     )
     p.add_argument("--popsize", type=int, default=None, metavar="P", help="population size")
-    g = p.add_mutually_exclusive_group()
-    g.add_argument(
-        "--workers",
+    add_workers(
+        p,
         type=int,
-        default=None,
-        metavar="W",
-        help="local Dask worker processes (0: in this process; default: 0)",
+        workers_help="local Dask worker processes (0: in this process; default: 0)",
+        scheduler_help="address of a running Dask scheduler",
+        scheduler_metavar="ADDR",
     )
-    g.add_argument(
-        "--scheduler", default=None, metavar="ADDR", help="address of a running Dask scheduler"
-    )
-    p.add_argument("--resume", action="store_true", help="continue an interrupted run exactly")
+    add_resume(p, "continue an interrupted run exactly")
     p.add_argument(
         "--seed",
         type=int,
@@ -86,8 +88,8 @@ def _common(p: argparse.ArgumentParser) -> None:
         help="seed of the optimiser and root seed of the sampled runs (default: [tune] seed; "
         "without either, the runs use the [montecarlo] seed and the optimiser 0)",
     )
-    p.add_argument("--backend", choices=("auto", "python", "c"), default=None)
-    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    add_backend(p, default=None, help=None)
+    add_no_figures(p)
 
 
 def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
@@ -104,7 +106,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "--constraint 'u_peak <= 400' --out runs/tune_smc\n"
         "  fuzzysmc tune suite_paper_case2 --controller fsmc --objective iae --objective effort "
         "--method nsga2 --budget 400 --out runs/front\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     p.add_argument("scenario", metavar="SCENARIO", help="shipped scenario name or .toml file")
@@ -130,7 +132,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         epilog="example:\n"
         "  fuzzysmc tune-suite --vehicles remus100,bluerov2_heavy --budget 200 "
         "--constraint 'chattering <= 0.5*thrust' --constraint 'diverged == 0' --out runs/ts\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     q.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
@@ -152,7 +154,7 @@ def _report(err: TextIO, exc: BaseException) -> int:
     head = f"{source}: " if source else ""
     for line in problems:
         err.write(f"error: {head}{line}\n")
-    return 2
+    return EXIT_USAGE
 
 
 def _checks(args: argparse.Namespace) -> None:
@@ -176,14 +178,14 @@ def _interrupted(args: argparse.Namespace, err: TextIO) -> int:
     kept = sorted(Path(args.out).glob("**/history/gen-*.parquet"))
     if not kept:
         err.write("\ninterrupted: nothing was written\n")
-        return 130
+        return EXIT_INTERRUPTED
     argv = ["fuzzysmc", *getattr(args, "argv", [])]
     again = shlex.join(argv + ([] if args.resume else ["--resume"]))
     err.write(
         f"\ninterrupted: {len(kept)} finished generations are kept in {args.out}; continue "
         f"exactly where it stopped with:\n  {again}\n"
     )
-    return 130
+    return EXIT_INTERRUPTED
 
 
 def cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -236,7 +238,7 @@ def cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"tuned {problem.kind} on {sc.name}: {problem.objectives[0].text} = {obj:.6g} (training), "
         f"{'n/a' if val is None else f'{val:.6g}'} (validation); {args.out}/summary.md\n"
     )
-    return 0
+    return EXIT_OK
 
 
 def cmd_tune_suite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -272,4 +274,4 @@ def cmd_tune_suite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     except KeyboardInterrupt:
         return _interrupted(args, err)
     out.write(f"tuned leaderboard: {res}\n")
-    return 0
+    return EXIT_OK

@@ -1,9 +1,8 @@
 """Command-line commands of the vehicle library: ``identify`` and ``excite`` (and the vehicle list).
 
-Wired into ``fuzzysmc.cli`` by :func:`register` (the subcommands) and :func:`write_vehicle_list`
-(the vehicles shown by ``fuzzysmc list``). User errors print ``error: ...`` lines on stderr and
-return exit code 2 (no traceback), as the rest of the CLI does; this module does not import
-``fuzzysmc.cli`` (no import cycle). Outputs are written atomically.
+Registered by :mod:`fuzzysmc.cli` (:func:`register`); :func:`write_vehicle_list` gives the vehicles
+shown by ``fuzzysmc list``. User errors print ``error: ...`` lines on stderr and return exit code 2
+(no traceback), as the rest of the CLI does. Outputs are written atomically.
 """
 
 from __future__ import annotations
@@ -14,15 +13,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.options import EXIT_OK, add_force, add_no_figures, formatter
 from fuzzysmc.errors import CommandError
 from fuzzysmc.limits import MAGNITUDE_MAX, number_problem
-from fuzzysmc.outfile import FORCE_HELP, claim
+from fuzzysmc.outfile import claim
 
 __all__ = ["cmd_excite", "cmd_identify", "register", "write_vehicle_list"]
-
-
-def _formatter(prog: str) -> argparse.HelpFormatter:
-    return argparse.RawDescriptionHelpFormatter(prog, max_help_position=30, width=100)
 
 
 def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
@@ -40,7 +36,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "  fuzzysmc identify log.csv --time time --depth depth --thrust command "
         "--vehicle bluerov2_heavy --out fitted.toml\n"
         "  fuzzysmc identify a.csv b.csv --thrust 'u [N]' --fix d_l=0 --out mine.toml\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     p.add_argument(
@@ -172,8 +168,8 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="DIR",
         help="report directory (default: next to --out, named <stem>_report)",
     )
-    p.add_argument("--no-figures", action="store_true", help="skip the figures")
-    p.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_no_figures(p)
+    add_force(p)
     p.set_defaults(func=cmd_identify)
 
     p = sub.add_parser(
@@ -184,7 +180,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "model predicts; --noise turns the prediction into a synthetic log.",
         epilog="examples:\n  fuzzysmc excite bluerov2_heavy --out manoeuvre.csv\n"
         "  fuzzysmc excite remus100_prestero --out log.csv --noise 0.01 --seed 3\n",
-        formatter_class=_formatter,
+        formatter_class=formatter,
         parents=list(parents),
     )
     p.add_argument("vehicle", metavar="VEHICLE", help="shipped vehicle name or .toml file")
@@ -205,7 +201,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="add white depth noise of this std (m): a synthetic log (default: 0, the prediction)",
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the noise (default: 0)")
-    p.add_argument("--force", action="store_true", help=FORCE_HELP)
+    add_force(p)
     p.set_defaults(func=cmd_excite)
 
 
@@ -375,7 +371,7 @@ def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if n.startswith("warning"):
             err.write(f"{n}\n")
     out.write(f"wrote {args.out} and {report}\n")
-    return 0
+    return EXIT_OK
 
 
 def cmd_excite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -409,4 +405,4 @@ def cmd_excite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"{v.name}: {man.t.size} samples over {man.t[-1]:.1f} s, thrust {lo:.4g} to {hi:.4g} N, "
         f"depth {man.z.min():.3g} to {man.z.max():.3g} m\nwrote {args.out} ({kind})\n"
     )
-    return 0
+    return EXIT_OK
