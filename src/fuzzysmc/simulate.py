@@ -213,115 +213,155 @@ def simulate_runs(
     list of Result
         One per run, in order.
     """
-    n_runs = len(runs)
-    if n_runs == 0:
+    if not runs:
         return []
-    n_steps, sub, h, dt = timing.n_steps, timing.substeps, timing.h, timing.dt
-    ext = RealismBatch(runs, timing, with_estimator=estimator is not None)
+    scalar = _on_floats_path(runs, estimator, floats, plant_model)
+    b = _Batch(runs, timing, noise, estimator, plant_model, scalar)
+    ctrl, refs, array_refs = _reset(controller, estimator, b)
+    n_valid, active = _run_periods(b, ctrl, estimator, refs, array_refs)
+    b.log.finish()
+    if b.scalar:
+        n_valid, active = np.array([n_valid]), np.array([active])
+    return [
+        _result(r, i, int(n_valid[i]), bool(active[i]), b.t_grid, b.log, timing, phi, b.n_runs)
+        for i, r in enumerate(runs)
+    ]
+
+
+def _on_floats_path(
+    runs: Sequence[RunSpec],
+    estimator: Estimator | None,
+    floats: bool | None,
+    plant_model: PlantModel | None,
+) -> bool:
+    """Whether the batch runs on floats (``floats`` of :func:`simulate_runs`, checked)."""
     scalar = plant_model is None and _on_floats(runs, estimator)
-    if floats is not None:
-        if floats and not scalar:
-            raise ValueError(
-                "floats=True needs one run of the heave model (no user plant) and no estimator "
-                "that takes arrays only"
-            )
-        scalar = floats
-    if scalar:
-        ext.use_floats()
-    xp = FLOATS if scalar else ARRAYS
-    held_noise = _Noise(runs, timing, noise)
-    if not scalar:
-        held_noise.floats = []
-    tau = _col([r.actuator.tau for r in runs])
-    plants, dists = [r.plant for r in runs], [r.disturbance for r in runs]
-    plant = (
-        HeaveBatch(plants, dists, tau, scalar=scalar)
-        if plant_model is None
-        else UserHeaveBatch(plant_model, plants, dists, tau)
-    )
+    if floats is None:
+        return scalar
+    if floats and not scalar:
+        raise ValueError(
+            "floats=True needs one run of the heave model (no user plant) and no estimator "
+            "that takes arrays only"
+        )
+    return floats
 
-    def col(values: Sequence[float]) -> Any:
-        return float(values[0]) if scalar else _col(values)
 
-    limit = col([r.plant.depth_limit for r in runs])
-    u_max = col([r.actuator.thrust_max for r in runs])
-    du_max = col([r.actuator.rate_max for r in runs]) * dt  # N per control period
-    # no rate limit and no saturation: the finite command passes min/max unchanged (same bits)
-    limited = not (xp.all(du_max == math.inf) and xp.all(u_max == math.inf))
+class _Batch:
+    """What stays fixed over a batch's periods: its plant, realism parts (``ext``), held noise,
+    command limits, reference table (runs x steps), log and time grid (s)."""
 
-    t_grid = np.arange(n_steps, dtype=np.float64) * dt
-    ref_z, ref_v, ref_a = (np.empty((n_runs, n_steps)) for _ in range(3))
-    for i, r in enumerate(runs):
-        smp = r.reference.sample(t_grid)
-        ref_z[i], ref_v[i], ref_a[i] = smp.z_d, smp.zd_dot, smp.zd_ddot
+    def __init__(
+        self,
+        runs: Sequence[RunSpec],
+        timing: Timing,
+        noise: Sequence[FloatArray] | None,
+        estimator: Estimator | None,
+        plant_model: PlantModel | None,
+        scalar: bool,
+    ) -> None:
+        self.runs, self.n_runs, self.timing, self.scalar = runs, len(runs), timing, scalar
+        self.ext = RealismBatch(runs, timing, with_estimator=estimator is not None)
+        if scalar:
+            self.ext.use_floats()
+        self.xp = FLOATS if scalar else ARRAYS
+        self.noise = _Noise(runs, timing, noise)
+        if not scalar:
+            self.noise.floats = []
+        tau = _col([r.actuator.tau for r in runs])
+        plants, dists = [r.plant for r in runs], [r.disturbance for r in runs]
+        self.plant = (
+            HeaveBatch(plants, dists, tau, scalar=scalar)
+            if plant_model is None
+            else UserHeaveBatch(plant_model, plants, dists, tau)
+        )
+        self.limit = self.col([r.plant.depth_limit for r in runs])  # m
+        self.u_max = self.col([r.actuator.thrust_max for r in runs])  # N
+        self.du_max = self.col([r.actuator.rate_max for r in runs]) * timing.dt  # N per period
+        # no rate limit and no saturation: the finite command passes min/max unchanged (same bits)
+        self.limited = not (
+            self.xp.all(self.du_max == math.inf) and self.xp.all(self.u_max == math.inf)
+        )
+        self.t_grid = np.arange(timing.n_steps, dtype=np.float64) * timing.dt
+        self.ref_z, self.ref_v, self.ref_a = (
+            np.empty((self.n_runs, timing.n_steps)) for _ in "zva"
+        )
+        for i, r in enumerate(runs):
+            smp = r.reference.sample(self.t_grid)
+            self.ref_z[i], self.ref_v[i], self.ref_a[i] = smp.z_d, smp.zd_dot, smp.zd_ddot
+        names = list(TRACE_NAMES)
+        if estimator is not None:
+            names += ESTIMATION_TRACE_NAMES
+        if self.ext.any_current:
+            names.append("current")
+        if self.plant.any_surface:
+            names.append("surfaced")
+        self.log = _Log(self.n_runs, timing.n_steps, names, scalar)
 
-    names = list(TRACE_NAMES)
-    if estimator is not None:
-        names += ESTIMATION_TRACE_NAMES
-    if ext.any_current:
-        names.append("current")
-    if plant.any_surface:
-        names.append("surfaced")
-    log = _Log(n_runs, n_steps, names, scalar)
-    z = col([r.plant.z0 for r in runs])
-    w = col([r.plant.w0 for r in runs])
-    ua = col([0.0] * n_runs)
-    u_prev = col([0.0] * n_runs)
-    active: Any = True if scalar else np.ones(n_runs, dtype=bool)
-    n_valid: Any = n_steps if scalar else np.full(n_runs, n_steps, dtype=np.int64)
+    def col(self, values: Sequence[float]) -> Any:
+        """One value per run: a float for one run on floats, else an array."""
+        return float(values[0]) if self.scalar else _col(values)
+
+
+def _reset(
+    controller: Controller, estimator: Estimator | None, b: _Batch
+) -> tuple[Any, tuple[Any, Any, Any], list[RefSample] | None]:
+    """Reset the controller, then the estimator, for the batch's path: the controller to step, the
+    references it takes per period (``z_d``, ``zd_dot``, ``zd_ddot``), and those of a controller on
+    arrays in a float loop."""
     ctrl: Any = controller
-    array_refs: list[RefSample] | None = None  # the references of a controller on arrays
-    if not scalar:
-        controller.reset(n_runs)
-        refs = (list(ref_z.T), list(ref_v.T), list(ref_a.T))
+    array_refs: list[RefSample] | None = None
+    if not b.scalar:
+        controller.reset(b.n_runs)
+        refs = (list(b.ref_z.T), list(b.ref_v.T), list(b.ref_a.T))
     else:
-        refs = (ref_z[0].tolist(), ref_v[0].tolist(), ref_a[0].tolist())
+        refs = (b.ref_z[0].tolist(), b.ref_v[0].tolist(), b.ref_a[0].tolist())
         if accepts_floats(controller):
             ctrl.reset(1, floats=True)
         else:
             controller.reset(1)
             ctrl = _OnArrays(controller)
             make = tuple.__new__  # RefSample without its Python __new__
-            array_refs = [make(RefSample, r) for r in zip(ref_z.T, ref_v.T, ref_a.T, strict=True)]
-    ref_zk, ref_vk, ref_ak = refs
+            array_refs = [
+                make(RefSample, r) for r in zip(b.ref_z.T, b.ref_v.T, b.ref_a.T, strict=True)
+            ]
     if estimator is not None:
-        if scalar:
+        if b.scalar:
             estimator.reset(1, floats=True)  # type: ignore[call-arg]
         else:
-            estimator.reset(n_runs)
-    y_meas = col([0.0] * n_runs)
-    surfaced = col([0.0] * n_runs) if plant.any_surface else None
+            estimator.reset(b.n_runs)
+    return ctrl, refs, array_refs
 
-    sample, ext_held, rk4, plant_parts = held_noise.sample, ext.held, plant.rk4, ext.any_plant
-    advance, put, thrust = plant.advance, log.put, ext.thrust if ext.any_thruster else None
-    hold, sub_last, diverged = held_noise.hold, sub - 1, xp.diverged
+
+def _run_periods(
+    b: _Batch,
+    ctrl: Any,
+    estimator: Estimator | None,
+    refs: tuple[Any, Any, Any],
+    array_refs: list[RefSample] | None,
+) -> tuple[Any, Any]:
+    """The control periods (the steps of ``docs/architecture.md``, "Simulator"); returns each
+    run's number of valid samples and whether it is still running (not diverged)."""
+    col, xp, plant, log, runs = b.col, b.xp, b.plant, b.log, b.runs
+    z = col([r.plant.z0 for r in runs])
+    w = col([r.plant.w0 for r in runs])
+    ua = col([0.0] * b.n_runs)
+    u_prev = col([0.0] * b.n_runs)
+    active: Any = True if b.scalar else np.ones(b.n_runs, dtype=bool)
+    n_steps = b.timing.n_steps
+    n_valid: Any = n_steps if b.scalar else np.full(b.n_runs, n_steps, dtype=np.int64)
+    y_meas = col([0.0] * b.n_runs)
+    surfaced = col([0.0] * b.n_runs) if plant.any_surface else None
+    sample, ext_held, plant_parts = b.noise.sample, b.ext.held, b.ext.any_plant
+    sub = b.timing.substeps
+    put, thrust = log.put, b.ext.thrust if b.ext.any_thruster else None
+    sine, lag, diverged, limit = plant.any_sine, plant.any_lag, xp.diverged, b.limit
     last_noise: Any = None
-    sine, lag, signal_rows = plant.any_sine, plant.any_lag, log.signal_rows
     with np.errstate(over="ignore", invalid="ignore"):
         make_ref = tuple.__new__  # RefSample(z_d, zd_dot, zd_ddot) without its Python __new__
-        steps = zip(t_grid.tolist(), ref_zk, ref_vk, ref_ak, strict=True)
+        steps = zip(b.t_grid.tolist(), *refs, strict=True)
         for k, (t, r_z, r_v, r_a) in enumerate(steps):
-            ref = make_ref(RefSample, (r_z, r_v, r_a))
-            if (
-                estimator is not None
-            ):  # 2. sensor, 3. estimator, then the controller on (z_hat, w_hat)
-                reading = ext.measure(k, z, y_meas)
-                y_meas = reading.y
-                z_in, w_in, est_sig = estimator.update(y_meas, reading.fresh, u_prev)
-                log.trace("z_meas", k, y_meas)
-                log.trace("z_hat", k, z_in)
-                log.trace("w_hat", k, w_in)
-                sig = dict(est_sig)
-                u_c, ctrl_sig = ctrl.step(t, z_in, w_in, array_refs[k] if array_refs else ref)
-                sig.update(ctrl_sig)
-            else:
-                u_c, sig = ctrl.step(t, z, w, array_refs[k] if array_refs else ref)
-            if type(u_c) is not float:
-                u_c = xp.as_float(u_c)
-            u_in = u_c  # a non-finite command (user controllers only) reaches the actuator as 0
-            if not xp.all_finite(u_c):
-                u_in = xp.where(xp.isfinite(u_c), u_c, 0.0)
-            u_s = rate_limit_saturate(u_in, u_prev, du_max, u_max) if limited else u_in
+            ref = array_refs[k] if array_refs else make_ref(RefSample, (r_z, r_v, r_a))
+            u_c, u_s, sig, y_meas = _command(b, ctrl, estimator, k, t, z, w, y_meas, u_prev, ref)
             u_prev = u_s
             u_t = thrust(u_s) if thrust else u_s  # produced thrust (dead-band, map)
             j0 = k * sub
@@ -331,65 +371,101 @@ def simulate_runs(
                 d_t = None if sine else plant.force(t, held0.d)
             if sine:
                 d_t = plant.force(t, held0.d)
-            put(  # 5. the sample of t_k, in the order of TRACE_NAMES
-                (
-                    k,
-                    z,
-                    w,
-                    r_z,
-                    r_v,
-                    u_c,
-                    u_s,
-                    plant.thrust(ua, u_t) if lag else u_t,
-                    d_t,
-                ),
+            u_a = plant.thrust(ua, u_t) if lag else u_t
+            put((k, z, w, r_z, r_v, u_c, u_s, u_a, d_t))  # 5. t_k, in the order of TRACE_NAMES
+            _log_period(b, k, held0, surfaced, sig)
+            z, w, ua, surfaced = _integrate_period(
+                b, t, j0, (z, w, ua), u_t, held0, noise0, surfaced
             )
-            if held0.v_c is not None:
-                log.trace("current", k, held0.v_c)
-            if surfaced is not None:  # 1 when the surface clamped z during period k - 1
-                log.trace("surfaced", k, surfaced)
-            if scalar:
-                signal_rows.append(dict(sig))  # a controller may reuse its dict
-            else:
-                log.signal(k, sig)
-            if (
-                surfaced is None
-                and not plant_parts
-                and hold
-                and (j0 + sub_last) // hold == j0 // hold
-            ):  # 4. the held parts stay over the period: its RK4 sub-steps in one call
-                z, w, ua = advance(t, h, sub, z, w, ua, u_t, held0)
-            else:
-                held, noise_j = held0, noise0
-                if surfaced is not None:
-                    surfaced = col([0.0] * n_runs)
-                for i in range(sub):  # 4. RK4 sub-steps, the command held
-                    ts = t + i * h
-                    if i:
-                        noise_i = sample(j0 + i)
-                        if noise_i is not noise_j or plant_parts:  # else the same held parts
-                            held, noise_j = ext_held(j0 + i, ts, z, noise_i), noise_i
-                    z, w, ua = rk4(ts, h, z, w, ua, u_t, held)
-                    if surfaced is not None:  # the surface: z >= 0 after each sub-step
-                        z, w, hit = plant.clamp_surface(z, w)
-                        if hit is not None:
-                            surfaced = xp.where(hit, 1.0, surfaced)
             bad = diverged(z, w, limit, active)  # False when no run diverges
             if bad is not False:  # 6. divergence: the run stops, its later samples stay NaN
                 n_valid = xp.where(bad, k + 1, n_valid)
                 active = active & xp.not_(bad)
-                z = xp.where(bad, 0.0, z)
-                w = xp.where(bad, 0.0, w)
-                ua = xp.where(bad, 0.0, ua)
-                u_prev = xp.where(bad, 0.0, u_prev)
-    log.finish()
-    if scalar:
-        n_valid, active = np.array([n_valid]), np.array([active])
+                z, w, ua, u_prev = (xp.where(bad, 0.0, v) for v in (z, w, ua, u_prev))
+    return n_valid, active
 
-    return [
-        _result(r, i, int(n_valid[i]), bool(active[i]), t_grid, log, timing, phi, n_runs)
-        for i, r in enumerate(runs)
-    ]
+
+def _command(
+    b: _Batch,
+    ctrl: Any,
+    estimator: Estimator | None,
+    k: int,
+    t: float,
+    z: Any,
+    w: Any,
+    y_meas: Any,
+    u_prev: Any,
+    ref: RefSample,
+) -> tuple[Any, Any, dict[str, Any], Any]:
+    """Period ``k``'s command (N) as computed and as rate-limited and saturated, the signals, and
+    the held sensor reading (m): 2. sensor, 3. estimator, then the controller on its estimates."""
+    xp = b.xp
+    if estimator is not None:
+        reading = b.ext.measure(k, z, y_meas)
+        y_meas = reading.y
+        z_in, w_in, est_sig = estimator.update(y_meas, reading.fresh, u_prev)
+        b.log.trace("z_meas", k, y_meas)
+        b.log.trace("z_hat", k, z_in)
+        b.log.trace("w_hat", k, w_in)
+        sig = dict(est_sig)
+        u_c, ctrl_sig = ctrl.step(t, z_in, w_in, ref)
+        sig.update(ctrl_sig)
+    else:
+        u_c, sig = ctrl.step(t, z, w, ref)
+    if type(u_c) is not float:
+        u_c = xp.as_float(u_c)
+    u_in = u_c  # a non-finite command (user controllers only) reaches the actuator as 0
+    if not xp.all_finite(u_c):
+        u_in = xp.where(xp.isfinite(u_c), u_c, 0.0)
+    u_s = rate_limit_saturate(u_in, u_prev, b.du_max, b.u_max) if b.limited else u_in
+    return u_c, u_s, sig, y_meas
+
+
+def _log_period(b: _Batch, k: int, held: Any, surfaced: Any, sig: dict[str, Any]) -> None:
+    """Period ``k``'s current (m/s), surface flag and signals (the traces: ``_Log.put``)."""
+    if held.v_c is not None:
+        b.log.trace("current", k, held.v_c)
+    if surfaced is not None:  # 1 when the surface clamped z during period k - 1
+        b.log.trace("surfaced", k, surfaced)
+    if b.scalar:
+        b.log.signal_rows.append(dict(sig))  # a controller may reuse its dict
+    else:
+        b.log.signal(k, sig)
+
+
+def _integrate_period(
+    b: _Batch,
+    t: float,
+    j0: int,
+    state: tuple[Any, Any, Any],
+    u_t: Any,
+    held0: Any,
+    noise0: Any,
+    surfaced: Any,
+) -> tuple[Any, Any, Any, Any]:
+    """4. The RK4 sub-steps of the period starting at ``t`` (s), thrust ``u_t`` (N) held: the new
+    ``(z, w, ua)`` and the surface flag of the period (``None`` without a surface)."""
+    z, w, ua = state
+    plant, sub, h, hold = b.plant, b.timing.substeps, b.timing.h, b.noise.hold
+    plant_parts = b.ext.any_plant
+    if surfaced is None and not plant_parts and hold and (j0 + sub - 1) // hold == j0 // hold:
+        z, w, ua = plant.advance(t, h, sub, z, w, ua, u_t, held0)  # held parts: one call
+        return z, w, ua, None
+    held, noise_j = held0, noise0
+    if surfaced is not None:
+        surfaced = b.col([0.0] * b.n_runs)
+    for i in range(sub):  # the command held
+        ts = t + i * h
+        if i:
+            noise_i = b.noise.sample(j0 + i)
+            if noise_i is not noise_j or plant_parts:  # else the same held parts
+                held, noise_j = b.ext.held(j0 + i, ts, z, noise_i), noise_i
+        z, w, ua = plant.rk4(ts, h, z, w, ua, u_t, held)
+        if surfaced is not None:  # the surface: z >= 0 after each sub-step
+            z, w, hit = plant.clamp_surface(z, w)
+            if hit is not None:
+                surfaced = b.xp.where(hit, 1.0, surfaced)
+    return z, w, ua, surfaced
 
 
 def _result(
