@@ -196,7 +196,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="thrust levels, fractions of the maximum (default: 0.3,0.6,0.9)",
     )
     p.add_argument("--dt", type=float, default=0.1, metavar="SECONDS", help="sample period")
-    p.add_argument("--z-start", type=float, default=5.0, metavar="M", help="start depth (m)")
+    p.add_argument(
+        "--z-start", type=float, default=None, metavar="M",
+        help="start depth (m; default: 5, and 0, the surface, with --closed-loop)",
+    )  # fmt: skip
     p.add_argument(
         "--noise",
         type=float,
@@ -204,7 +207,22 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="M",
         help="add white depth noise of this std (m): a synthetic log (default: 0, the prediction)",
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the noise (default: 0)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the noise and the PRBS (default: 0)")
+    g = p.add_argument_group(
+        "closed loop", "a weak depth loop holding --hold-depth plus a PRBS thrust (docs/vehicles.md)"
+    )
+    g.add_argument("--closed-loop", action="store_true", help="closed-loop-safe excitation")
+    g.add_argument("--hold-depth", type=float, default=3.5, metavar="M", help="depth held (m)")
+    g.add_argument("--duration", type=float, default=80.0, metavar="S", help="length (s)")
+    g.add_argument(
+        "--amplitude", type=float, default=0.3, metavar="F",
+        help="PRBS amplitude, fraction of the smaller thrust limit (default: 0.3)",
+    )  # fmt: skip
+    g.add_argument("--bit", type=float, default=2.0, metavar="S", help="PRBS bit (s, default: 2)")
+    g.add_argument(
+        "--omega", type=float, default=0.8, metavar="RAD/S",
+        help="the weak loop's natural frequency (default: 0.8)",
+    )  # fmt: skip
     p.add_argument("--force", action="store_true", help=FORCE_HELP)
     p.set_defaults(func=cmd_excite)
 
@@ -381,6 +399,7 @@ def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 def cmd_excite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc excite``."""
     from fuzzysmc.identify import IdentifyError, excite, synthetic_depth, write_manoeuvre
+    from fuzzysmc.identify.closed_loop import ClosedLoopExcitation, closed_loop_manoeuvre
     from fuzzysmc.vehicles import VehicleError, load_vehicle
 
     try:
@@ -394,7 +413,16 @@ def cmd_excite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     try:
         v = load_vehicle(args.vehicle)
         claim(args.out, force=args.force, inputs=[args.vehicle])  # before the work
-        man = excite(v, levels=levels, dt=args.dt, z_start=args.z_start)
+        if args.closed_loop:
+            plan = ClosedLoopExcitation(
+                v, depth=args.hold_depth, z_start=0.0 if args.z_start is None else args.z_start,
+                omega=args.omega, amplitude=args.amplitude, bit=args.bit,
+                duration=args.duration, seed=args.seed,
+            )  # fmt: skip
+            man = closed_loop_manoeuvre(plan, dt=args.dt)
+        else:
+            z0 = 5.0 if args.z_start is None else args.z_start
+            man = excite(v, levels=levels, dt=args.dt, z_start=z0)
         depth = synthetic_depth(v, man, args.noise, args.seed)[0] if args.noise > 0 else None
     except (VehicleError, IdentifyError) as exc:
         raise _user_error(exc) from None

@@ -1,0 +1,354 @@
+#!/usr/bin/env python3
+"""The SITL lane: the whole user path against ArduSub SITL with its default parameters.
+
+    python scripts/sitl_lane.py --out docs/sitl [--sitl ../shared/ardusub-sitl/bin/ardusub]
+        [--speedup 10] [--home-alt 584] [--step 5] [--duration 90] [--rate 20]
+
+Starts the SITL binary with its default parameter file (``sub-6dof.parm`` beside it) and SITL's
+default home (584 m above sea level) in a temporary directory, on the first free instance
+(``-I N``: MAVLink on tcp 5760 + 10 N), and on it, as a user would:
+
+1. arms (confirmed by the heartbeat, retried while the EKF initialises) in MANUAL;
+2. **excite**: flies the closed-loop-safe excitation (``fuzzysmc excite --closed-loop``'s
+   manoeuvre: a weak depth loop on the vehicle file's prior holding 2.5 m, plus a PRBS), recording
+   a telemetry log ``excite.tlog``; surfaces;
+3. **identify**: ``fuzzysmc identify excite.tlog --vehicle VEHICLE --out identified.toml``;
+4. **design**: ``fuzzysmc design identified.toml --step STEP``, flown at ``--rate``
+   (the scenario's ``simulation.dt`` set to ``1/rate``);
+5. **fly** the step from the surface for ``--duration`` s with that controller (MANUAL,
+   ``MANUAL_CONTROL.z`` through the pilot gain); surfaces;
+6. **ALT_HOLD**: ArduSub's own depth hold on the same step (the depth target sent in ALT_HOLD,
+   :mod:`fuzzysmc.mavlink.outer`), stopped (MANUAL, neutral) beyond ``--abort-depth``;
+
+judges both flights the same way on pressure depth (:mod:`fuzzysmc.mavlink.judge`) and writes
+``lane.md`` (the table), ``lane.json`` (numbers and sanity facts), ``lane.png`` (depth, thrust
+command, PWM against time) and the flight logs into ``--out``. SITL is killed on every exit path
+(normal, error, SIGINT, SIGTERM). Exit 0 when the lane ran (whatever the verdict), 1 when a step
+failed (the message says which), 2 for a usage error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+REPO = Path(__file__).resolve().parent.parent
+_SITL_REL = Path("shared") / "ardusub-sitl" / "bin" / "ardusub"
+
+
+def default_sitl() -> Path:
+    """``$FUZZYSMC_ARDUSUB_SITL``, else ``../shared/ardusub-sitl/bin/ardusub`` from the checkout (or
+    from a parent of it: a git worktree sits deeper), else the ``../shared`` path itself."""
+    env = os.environ.get("FUZZYSMC_ARDUSUB_SITL")
+    if env:
+        return Path(env)
+    for base in REPO.parents:
+        if (base / _SITL_REL).is_file():
+            return base / _SITL_REL
+    return REPO.parent / _SITL_REL
+
+
+HOME = "-35.363261,149.165230,{alt},353"  # SITL's default location (sim_vehicle.py's CMAC)
+IDENTIFY_OPTIONS = ("--servo-signs", "1,1,1,1", "--no-fit-lag")
+"""SITL's ``vectored_6dof`` drives its four vertical outputs alike (all above 1500 µs to dive, as
+measured), not with the real frame's alternating signs; its thrusters have no first-order lag
+that the log could separate from the transport delay (only their combination is determined)."""
+FIRST_THRUST_US = 5.0  # µs away from the first logged PWM: the first thrust
+
+
+def _free_instance(first: int = 1, last: int = 60) -> int:
+    """The first SITL instance whose TCP ports (5760 + 10 N .. + 3) are all free."""
+    for n in range(first, last + 1):
+        ok = True
+        for port in range(5760 + 10 * n, 5764 + 10 * n):
+            with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+                try:
+                    s.bind(("127.0.0.1", port))
+                except OSError:
+                    ok = False
+                    break
+        if ok:
+            return n
+    raise RuntimeError(f"no free SITL instance in {first}..{last}")
+
+
+class _Stop(Exception):
+    pass
+
+
+def _raise_stop(signum: int, frame: Any) -> None:
+    raise _Stop(f"signal {signum}")
+
+
+@contextlib.contextmanager
+def sitl(binary: Path, parm: Path, home_alt: float, speedup: float, workdir: Path) -> Iterator[int]:
+    """Run SITL (its own process group) while the context is entered; yield its MAVLink port."""
+    inst = _free_instance()
+    cmd = [
+        str(binary), "--model", "vectored_6dof", "--speedup", f"{speedup:g}", f"-I{inst}", "-w",
+        "--defaults", str(parm), "--home", HOME.format(alt=f"{home_alt:g}"),
+        "--sim-address=127.0.0.1",
+    ]  # fmt: skip
+    log = open(workdir / "sitl.out", "wb")  # noqa: SIM115
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)  # fmt: skip
+    old = {s: signal.signal(s, _raise_stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield 5760 + 10 * inst
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        log.close()
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _fuzzysmc(session: Any, *args: str) -> str:
+    """Run ``python -m fuzzysmc ARGS`` while keeping the vehicle's links alive (neutral input)."""
+    proc = subprocess.Popen([sys.executable, "-m", "fuzzysmc", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)  # fmt: skip
+    nxt = session.boot_time
+    while proc.poll() is None:
+        session.pump(0.02)
+        if session.boot_time >= nxt:
+            session.manual_control(500)
+            nxt = session.boot_time + 0.2
+    text = proc.stdout.read() if proc.stdout is not None else ""
+    if proc.returncode != 0:
+        raise RuntimeError(f"fuzzysmc {' '.join(args)} exited {proc.returncode}:\n{text}")
+    return text
+
+
+class _Surface:
+    """Ascend at ``fraction`` of the up thrust until the depth is above ``level`` (m), then 0."""
+
+    def __init__(self, up_thrust: float, level: float = 0.15) -> None:
+        self.up, self.level, self.done = up_thrust, level, False
+
+    def thrust(self, t: float, depth: float, fresh: bool) -> float:
+        self.done = self.done or depth < self.level
+        return 0.0 if self.done else self.up
+
+    def target(self, t: float) -> float:
+        return 0.0
+
+
+def _first_thrust(t: list[float], pwm: list[float]) -> float:
+    base = next((p for p in pwm if math.isfinite(p)), 1500.0)
+    for ti, p in zip(t, pwm, strict=True):
+        if math.isfinite(p) and abs(p - base) > FIRST_THRUST_US:
+            return ti
+    return math.nan
+
+
+def _figure(path: Path, flights: dict[str, Any], step: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    for name, log in flights.items():
+        t = log.column("time")
+        ax[0].plot(t, log.column("depth"), label=f"{name}: pressure depth")
+        ax[1].plot(t, log.column("thrust") if name != "ALT_HOLD" else [math.nan] * len(t),
+                   label=name)  # fmt: skip
+        ax[2].plot(t, log.column("pwm"), label=name)
+    ax[0].axhline(step, color="k", lw=0.6, ls="--", label="target")
+    ax[0].invert_yaxis()
+    ax[0].set_ylabel("depth (m, down)")
+    ax[1].set_ylabel("thrust command (N, down)")
+    ax[2].set_ylabel("vertical PWM (µs)")
+    ax[2].set_xlabel("time since the step (s, autopilot clock)")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    tmp = path.with_suffix(".tmp.png")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    tmp.replace(path)
+
+
+def _fmt(x: float, nd: int = 2) -> str:
+    return "never" if not math.isfinite(x) else f"{x:.{nd}f}"
+
+
+def _table(rows: dict[str, dict[str, float]], facts: dict[str, Any]) -> str:
+    head = (
+        "| flight | IAE from first thrust (m s) | IAE from target (m s) | settling 2 % (s) | "
+        "overshoot (%) | final-20-s error (m) | PWM std holding (µs) | max depth (m) | end |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
+    )
+    lines = [
+        f"| {name} | {_fmt(r['iae_first_thrust'])} | {_fmt(r['iae_target'])} | "
+        f"{_fmt(r['settling'])} | {_fmt(r['overshoot_pct'])} | {_fmt(r['final_error'], 3)} | "
+        f"{_fmt(r['pwm_std'])} | {_fmt(r['max_depth'])} | {r['end']} |"
+        for name, r in rows.items()
+    ]
+    notes = "\n".join(f"- {k}: {v}" for k, v in facts.items())
+    return head + "\n".join(lines) + "\n\n" + notes + "\n"
+
+
+def run_lane(a: argparse.Namespace) -> dict[str, Any]:
+    """The lane (module docstring); returns the summary written to ``lane.json``."""
+    import fuzzysmc
+    from fuzzysmc.identify.closed_loop import ClosedLoopExcitation
+    from fuzzysmc.mavlink import CStepper, RateEstimator
+    from fuzzysmc.mavlink.judge import judge_step
+    from fuzzysmc.mavlink.manual import ClosedLoopThrust, ControllerThrust, fly_manual
+    from fuzzysmc.mavlink.outer import fly_outer
+    from fuzzysmc.mavlink.session import ArduSubSession, StreamRates
+    from fuzzysmc.reference import Reference
+    from fuzzysmc.vehicles import load_vehicle
+
+    out: Path = a.out
+    out.mkdir(parents=True, exist_ok=True)
+    vehicle = load_vehicle(a.vehicle)
+    facts: dict[str, Any] = {"sitl": str(a.sitl), "speedup": a.speedup, "home_alt_m": a.home_alt}
+    wall0 = time.monotonic()
+    with tempfile.TemporaryDirectory(prefix="sitl_lane_") as tmp, \
+            sitl(a.sitl, a.parm, a.home_alt, a.speedup, Path(tmp)) as port:  # fmt: skip
+        s = ArduSubSession(f"tcp:127.0.0.1:{port}", vehicle)
+        s.open(wait=60.0)
+        s.request_streams(StreamRates(a.rate, a.rate, a.rate))
+        s.zero_depth()
+        s.pump_until(lambda: math.isfinite(s.ekf_up), 30.0, "GLOBAL_POSITION_INT")
+        s.arm(wait=60.0)
+        s.set_mode("MANUAL")
+        facts["armed_confirmed_at_boot_s"] = round(s.boot_time, 2)
+        facts["pilot_gain"] = s.pilot_gain
+        facts["surface_pressure_depth_m"] = round(s.depth, 4)
+        facts["surface_ekf_relative_alt_m"] = round(s.ekf_up, 3)
+        up = 0.5 * vehicle.thrust_limits[0]
+
+        # 1. excite (closed loop), logged as a tlog
+        plan = ClosedLoopExcitation(vehicle, depth=a.excite_depth, duration=a.excite_duration,
+                                    seed=a.seed)  # fmt: skip
+        s.record(out / "excite.tlog")
+        ex = fly_manual(s, ClosedLoopThrust(plan), plan.duration, a.rate, a.abort_depth,
+                        out / "excite.csv")  # fmt: skip
+        s.record(None)
+        facts["excite_end"] = ex.reason
+        facts["excite_depth_range_m"] = [round(min(ex.log.column("depth")), 3),
+                                         round(max(ex.log.column("depth")), 3)]  # fmt: skip
+        fly_manual(s, _Surface(up), a.surface_time, a.rate)
+
+        # 2. identify, 3. design at the rate it flies
+        ident = out / "identified.toml"
+        text = _fuzzysmc(s, "identify", str(out / "excite.tlog"), "--vehicle", a.vehicle,
+                         "--out", str(ident), "--force", "--no-figures", *IDENTIFY_OPTIONS,
+                         "--report", str(out / "identify_report"))  # fmt: skip
+        (out / "identify.txt").write_text(text)
+        design = out / "design.toml"
+        (out / "design.txt").write_text(
+            _fuzzysmc(s, "design", str(ident), "--step", f"{a.step:g}", "--out", str(design),
+                      "--force")  # fmt: skip
+        )
+        sc = fuzzysmc.load_scenario(design, overrides={"simulation.dt": 1.0 / a.rate})
+        idv = load_vehicle(ident)
+        facts["identified"] = {"mass_kg": round(idv.mass, 3), "d_l": round(idv.d_l, 3),
+                               "d_q": round(idv.d_q, 3), "net_weight_N": round(idv.net_weight, 3)}  # fmt: skip
+        s.arm(wait=30.0)  # ArduSub may have disarmed while identify ran
+        s.set_mode("MANUAL")
+
+        # 4. fly the step with the designed controller
+        dt = 1.0 / a.rate
+        policy = ControllerThrust(CStepper.from_scenario(sc, dt), RateEstimator(sc, dt), vehicle,
+                                  sc.reference)  # fmt: skip
+        ours = fly_manual(s, policy, a.duration, a.rate, a.abort_depth, out / "fsmc.csv")
+        fly_manual(s, _Surface(up), a.surface_time, a.rate)
+
+        # 5. ArduSub's ALT_HOLD on the same step
+        s.arm(wait=30.0)
+        s.set_mode("ALT_HOLD")
+        step = Reference("step", z_start=0.0, z_final=a.step)
+        alt = fly_outer(s, step, a.duration, a.rate, None, a.abort_depth, out / "alt_hold.csv")
+        with contextlib.suppress(Exception):
+            s.set_mode("MANUAL")
+            s.disarm()
+        s.close()
+    facts["wall_time_s"] = round(time.monotonic() - wall0, 1)
+    facts["sim_time_s"] = round(s.boot_time, 1)
+    rows = {}
+    flights = {"fuzzysmc (identified, designed)": ours.log, "ALT_HOLD": alt.log}
+    for (name, log), res in zip(flights.items(), (ours, alt), strict=True):
+        t, pwm = log.column("time"), log.column("pwm")
+        r = judge_step(t, log.column("depth"), pwm, a.step,
+                       t_first_thrust=_first_thrust(t, pwm))  # fmt: skip
+        rows[name] = {**r, "end": res.reason}
+    facts["step_reached"] = {k: r["max_depth"] >= 0.95 * a.step for k, r in rows.items()}
+    _figure(out / "lane.png", dict(zip(("fuzzysmc", "ALT_HOLD"), flights.values(), strict=True)),
+            a.step)  # fmt: skip
+    (out / "lane.md").write_text(
+        f"# ArduSub SITL lane: {a.step:g} m step, {a.duration:g} s\n\n" + _table(rows, facts)
+    )
+    summary = {"flights": rows, "facts": facts}
+    (out / "lane.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", type=Path, required=True, help="output directory")
+    p.add_argument("--sitl", type=Path, default=None,
+                   help="ArduSub SITL binary (default: ../shared/ardusub-sitl/bin/ardusub)")  # fmt: skip
+    p.add_argument("--parm", type=Path, default=None,
+                   help="default parameter file (default: sub-6dof.parm beside the binary)")  # fmt: skip
+    p.add_argument("--home-alt", type=float, default=584.0, help="home altitude (m, SITL's 584)")
+    p.add_argument("--speedup", type=float, default=10.0, help="SITL --speedup (default: 10)")
+    p.add_argument("--vehicle", default="bluerov2_heavy", help="the vehicle file (the prior)")
+    p.add_argument("--step", type=float, default=5.0, help="step depth (m)")
+    p.add_argument("--duration", type=float, default=90.0, help="each step flight (s)")
+    p.add_argument("--rate", type=float, default=20.0, help="control and stream rate (Hz)")
+    p.add_argument("--excite-depth", type=float, default=3.5, help="excitation hold depth (m)")
+    p.add_argument("--excite-duration", type=float, default=70.0, help="excitation (s)")
+    p.add_argument("--surface-time", type=float, default=25.0, help="surfacing between flights")
+    p.add_argument("--abort-depth", type=float, default=15.0, help="stop a flight below (m)")
+    p.add_argument("--seed", type=int, default=0, help="PRBS seed")
+    a = p.parse_args(argv)
+    a.sitl = a.sitl if a.sitl is not None else default_sitl()
+    a.parm = a.parm if a.parm is not None else a.sitl.parent / "sub-6dof.parm"
+    for what, path in (("--sitl", a.sitl), ("--parm", a.parm)):
+        if not path.is_file():
+            print(f"error: {what}: no such file {path}", file=sys.stderr)
+            return 2
+    for name in ("speedup", "duration", "rate", "excite_duration", "surface_time"):
+        v = getattr(a, name)
+        if not (math.isfinite(v) and v > 0):
+            print(f"error: --{name.replace('_', '-')}: must be finite and > 0, got {v}",
+                  file=sys.stderr)  # fmt: skip
+            return 2
+    try:
+        summary = run_lane(a)
+    except (_Stop, KeyboardInterrupt) as exc:
+        print(f"error: stopped ({exc}); SITL killed", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001  the lane reports which step failed, SITL is gone
+        print(f"error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+    print((a.out / "lane.md").read_text(), end="")
+    print(f"wall time {summary['facts']['wall_time_s']} s at --speedup {a.speedup:g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
