@@ -137,6 +137,26 @@ def _fuzzysmc(session: Any, *args: str) -> str:
     return text
 
 
+_PRIOR = {"m + m_a": "mass", "d_l": "d_l", "d_q": "d_q", "W - B": "net_weight"}
+
+
+def _identify(session: Any, tlog: Path, name: str, prior: Any, ident: Path,
+              out: Path) -> tuple[str, list[str]]:  # fmt: skip
+    """``fuzzysmc identify`` of the excitation log; a parameter it says the log does not excite
+    is held at the prior's value in a second fit (and reported), so the path goes on."""
+    args = ["identify", str(tlog), "--vehicle", name, "--out", str(ident), "--force",
+            "--no-figures", *IDENTIFY_OPTIONS, "--report", str(out / "identify_report")]  # fmt: skip
+    try:
+        return _fuzzysmc(session, *args), []
+    except RuntimeError as exc:
+        text = str(exc)
+    fixed = [key for label, key in _PRIOR.items() if f"{label}: not excited" in text]
+    if not fixed:
+        raise RuntimeError(text)
+    fixes = [f"--fix={k}={getattr(prior, 'mass' if k == 'mass' else k):.6g}" for k in fixed]
+    return text + "\n" + _fuzzysmc(session, *args, *fixes), fixed
+
+
 class _Surface:
     """Ascend at ``fraction`` of the up thrust until the depth is above ``level`` (m), then 0."""
 
@@ -242,7 +262,7 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
 
         # 1. excite (closed loop), logged as a tlog
         plan = ClosedLoopExcitation(vehicle, depth=a.excite_depth, duration=a.excite_duration,
-                                    seed=a.seed)  # fmt: skip
+                                    bit=a.excite_bit, seed=a.seed)  # fmt: skip
         s.record(out / "excite.tlog")
         ex = fly_manual(s, ClosedLoopThrust(plan), plan.duration, a.rate, a.abort_depth,
                         out / "excite.csv")  # fmt: skip
@@ -254,19 +274,20 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
 
         # 2. identify, 3. design at the rate it flies
         ident = out / "identified.toml"
-        text = _fuzzysmc(s, "identify", str(out / "excite.tlog"), "--vehicle", a.vehicle,
-                         "--out", str(ident), "--force", "--no-figures", *IDENTIFY_OPTIONS,
-                         "--report", str(out / "identify_report"))  # fmt: skip
+        text, fixed = _identify(s, out / "excite.tlog", a.vehicle, vehicle, ident, out)
         (out / "identify.txt").write_text(text)
+        facts["identify_fixed_at_prior"] = fixed or "none"
         design = out / "design.toml"
         (out / "design.txt").write_text(
-            _fuzzysmc(s, "design", str(ident), "--step", f"{a.step:g}", "--out", str(design),
-                      "--force")  # fmt: skip
+            _fuzzysmc(
+                s, "design", str(ident), "--step", f"{a.step:g}", "--out", str(design), "--force"
+            )  # fmt: skip
         )
         sc = fuzzysmc.load_scenario(design, overrides={"simulation.dt": 1.0 / a.rate})
         idv = load_vehicle(ident)
         facts["identified"] = {"mass_kg": round(idv.mass, 3), "d_l": round(idv.d_l, 3),
-                               "d_q": round(idv.d_q, 3), "net_weight_N": round(idv.net_weight, 3)}  # fmt: skip
+                               "d_q": round(idv.d_q, 3),
+                               "net_weight_N": round(idv.net_weight, 3)}  # fmt: skip
         s.arm(wait=30.0)  # ArduSub may have disarmed while identify ran
         s.set_mode("MANUAL")
 
@@ -321,6 +342,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rate", type=float, default=20.0, help="control and stream rate (Hz)")
     p.add_argument("--excite-depth", type=float, default=3.5, help="excitation hold depth (m)")
     p.add_argument("--excite-duration", type=float, default=70.0, help="excitation (s)")
+    p.add_argument("--excite-bit", type=float, default=1.0, help="PRBS bit (s)")
     p.add_argument("--surface-time", type=float, default=25.0, help="surfacing between flights")
     p.add_argument("--abort-depth", type=float, default=15.0, help="stop a flight below (m)")
     p.add_argument("--seed", type=int, default=0, help="PRBS seed")

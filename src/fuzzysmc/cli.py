@@ -230,6 +230,9 @@ def _add_extension_commands(sub: Any, common: argparse.ArgumentParser) -> None:
     from fuzzysmc import cli_mavlink
 
     cli_mavlink.register(sub, parents=[common])
+    from fuzzysmc import cli_ardusub
+
+    cli_ardusub.register(sub, parents=[common])
     from fuzzysmc import cli_tune
 
     cli_tune.register(sub, parents=[common])

@@ -207,9 +207,12 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="M",
         help="add white depth noise of this std (m): a synthetic log (default: 0, the prediction)",
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the noise and the PRBS (default: 0)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed of the noise and the PRBS (default: 0)"
+    )
     g = p.add_argument_group(
-        "closed loop", "a weak depth loop holding --hold-depth plus a PRBS thrust (docs/vehicles.md)"
+        "closed loop",
+        "a weak depth loop holding --hold-depth plus a PRBS thrust (docs/vehicles.md)",
     )
     g.add_argument("--closed-loop", action="store_true", help="closed-loop-safe excitation")
     g.add_argument("--hold-depth", type=float, default=3.5, metavar="M", help="depth held (m)")

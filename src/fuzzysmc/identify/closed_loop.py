@@ -2,8 +2,8 @@
 
 An open-loop manoeuvre (:func:`~fuzzysmc.identify.excite.excite`) flown on a vehicle whose prior is
 wrong can drive it to the surface or the bottom. Here a deliberately weak PD loop on the prior
-holds ``depth`` and a pseudo-random multi-level sequence (PRBS) of up to ``±amplitude`` of the thrust limit is added to its
-command:
+holds ``depth`` and a pseudo-random multi-level sequence (PRBS) of up to ``amplitude`` times the
+thrust limit is added to its command:
 
     u = -(W - B) + k_p (z_d - z) - k_d w + a s(t),    clamped to the vehicle's thrust limits,
 
@@ -153,7 +153,9 @@ def closed_loop_manoeuvre(
         A ``dt`` outside the limits, or a predicted depth above the surface.
     """
     if not (limits.DT_MIN <= dt <= limits.DT_MAX):
-        raise IdentifyError([f"dt: must be in [{limits.DT_MIN:g}, {limits.DT_MAX:g}] s, got {dt!r}"])
+        raise IdentifyError(
+            [f"dt: must be in [{limits.DT_MIN:g}, {limits.DT_MAX:g}] s, got {dt!r}"]
+        )
     v = vehicle if vehicle is not None else plan.vehicle
     p = HeaveParams(v.mass, v.d_l, v.d_q, v.net_weight, 1.0 / v.lag if v.lag > 0 else 0.0)
     h = dt / substeps

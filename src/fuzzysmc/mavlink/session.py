@@ -109,9 +109,11 @@ class ArduSubSession:
         while self.conn is None:
             try:
                 self.conn = open_link(self.connect, self.source_system, self.source_component)
-            except ValueError:
+            except ValueError as exc:
                 if time.monotonic() > deadline:
-                    raise SessionError(f"cannot connect to {self.connect} within {wait:g} s")
+                    raise SessionError(
+                        f"cannot connect to {self.connect} within {wait:g} s"
+                    ) from exc
                 time.sleep(0.2)
         self.pump_until(lambda: self.system is not None, wait, "the vehicle's heartbeat")
         self.conn.target_system = self.system
