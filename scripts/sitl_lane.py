@@ -137,6 +137,8 @@ def _fuzzysmc(session: Any, *args: str) -> str:
     return text
 
 
+_KEYS = ("iae_first_thrust", "iae_target", "settling", "overshoot_pct", "final_error", "pwm_std",
+         "max_depth")  # fmt: skip
 _PRIOR = {"m + m_a": "mass", "d_l": "d_l", "d_q": "d_q", "W - B": "net_weight"}
 
 
@@ -231,10 +233,8 @@ def _table(rows: dict[str, dict[str, float]], facts: dict[str, Any]) -> str:
 def run_lane(a: argparse.Namespace) -> dict[str, Any]:
     """The lane (module docstring); returns the summary written to ``lane.json``."""
     import fuzzysmc
-    from fuzzysmc.identify.closed_loop import ClosedLoopExcitation
     from fuzzysmc.mavlink import CStepper, RateEstimator
-    from fuzzysmc.mavlink.judge import judge_step
-    from fuzzysmc.mavlink.manual import ClosedLoopThrust, ControllerThrust, fly_manual
+    from fuzzysmc.mavlink.manual import ControllerThrust, fly_manual
     from fuzzysmc.mavlink.outer import fly_outer
     from fuzzysmc.mavlink.session import ArduSubSession, StreamRates
     from fuzzysmc.reference import Reference
@@ -250,6 +250,7 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         s = ArduSubSession(f"tcp:127.0.0.1:{port}", vehicle)
         s.open(wait=60.0)
         s.request_streams(StreamRates(a.rate, a.rate, a.rate))
+        s.wait_origin()
         s.zero_depth()
         s.pump_until(lambda: math.isfinite(s.ekf_up), 30.0, "GLOBAL_POSITION_INT")
         s.arm(wait=60.0)
@@ -258,61 +259,107 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         facts["pilot_gain"] = s.pilot_gain
         facts["surface_pressure_depth_m"] = round(s.depth, 4)
         facts["surface_ekf_relative_alt_m"] = round(s.ekf_up, 3)
+        facts["surface_depth_noise_m"] = round(s.surface_noise, 4)
         up = 0.5 * vehicle.thrust_limits[0]
 
-        # 1. excite (closed loop), logged as a tlog
-        plan = ClosedLoopExcitation(vehicle, depth=a.excite_depth, duration=a.excite_duration,
-                                    bit=a.excite_bit, seed=a.seed)  # fmt: skip
-        s.record(out / "excite.tlog")
-        ex = fly_manual(s, ClosedLoopThrust(plan), plan.duration, a.rate, a.abort_depth,
-                        out / "excite.csv")  # fmt: skip
-        s.record(None)
-        facts["excite_end"] = ex.reason
-        facts["excite_depth_range_m"] = [round(min(ex.log.column("depth")), 3),
-                                         round(max(ex.log.column("depth")), 3)]  # fmt: skip
-        fly_manual(s, _Surface(up), a.surface_time, a.rate)
-
-        # 2. identify, 3. design at the rate it flies
-        ident = out / "identified.toml"
-        text, fixed = _identify(s, out / "excite.tlog", a.vehicle, vehicle, ident, out)
-        (out / "identify.txt").write_text(text)
-        facts["identify_fixed_at_prior"] = fixed or "none"
-        design = out / "design.toml"
-        (out / "design.txt").write_text(
-            _fuzzysmc(
-                s, "design", str(ident), "--step", f"{a.step:g}", "--out", str(design), "--force"
-            )  # fmt: skip
-        )
-        sc = fuzzysmc.load_scenario(design, overrides={"simulation.dt": 1.0 / a.rate})
-        idv = load_vehicle(ident)
-        facts["identified"] = {"mass_kg": round(idv.mass, 3), "d_l": round(idv.d_l, 3),
-                               "d_q": round(idv.d_q, 3),
-                               "net_weight_N": round(idv.net_weight, 3)}  # fmt: skip
+        _say(s, f"armed in MANUAL; pilot gain {s.pilot_gain:g}; surface pressure depth "
+                f"{s.depth:.3f} m, EKF relative_alt {s.ekf_up:.2f} m")  # fmt: skip
+        if a.design is None:
+            design = _excite_identify_design(a, s, vehicle, facts, up)
+        else:
+            design = a.design
+            facts["design"] = f"given: {design}"
+        # flown at the rate it flies, its heave rate from a Kalman filter on the measured noise
+        noise = max(float(facts["surface_depth_noise_m"]), 0.005)
+        sc = fuzzysmc.load_scenario(design, overrides={
+            "simulation.dt": 1.0 / a.rate, "estimator.kind": a.estimator,
+            "estimator.noise_std": noise,
+        })  # fmt: skip
+        dt = 1.0 / a.rate
+        policy = ControllerThrust(CStepper.from_scenario(sc, dt), RateEstimator(sc, dt), vehicle,
+                                  sc.reference)  # fmt: skip
+        # built first: SITL runs on while it is built, and ArduSub disarms after 3 s without input
         s.arm(wait=30.0)  # ArduSub may have disarmed while identify ran
         s.set_mode("MANUAL")
 
         # 4. fly the step with the designed controller
-        dt = 1.0 / a.rate
-        policy = ControllerThrust(CStepper.from_scenario(sc, dt), RateEstimator(sc, dt), vehicle,
-                                  sc.reference)  # fmt: skip
+        _say(s, f"flying {sc.name} on the {a.step:g} m step for {a.duration:g} s")
         ours = fly_manual(s, policy, a.duration, a.rate, a.abort_depth, out / "fsmc.csv")
+        _say(s, f"flight ended: {ours.reason} after {len(ours.log.rows)} periods")
         fly_manual(s, _Surface(up), a.surface_time, a.rate)
 
         # 5. ArduSub's ALT_HOLD on the same step
         s.arm(wait=30.0)
         s.set_mode("ALT_HOLD")
+        _say(s, f"ALT_HOLD on the {a.step:g} m step; surface relative_alt {s.ekf_up:.2f} m")
         step = Reference("step", z_start=0.0, z_final=a.step)
         alt = fly_outer(s, step, a.duration, a.rate, None, a.abort_depth, out / "alt_hold.csv")
+        _say(s, f"ALT_HOLD ended: {alt.reason} after {len(alt.log.rows)} periods")
         with contextlib.suppress(Exception):
             s.set_mode("MANUAL")
             s.disarm()
         s.close()
     facts["wall_time_s"] = round(time.monotonic() - wall0, 1)
     facts["sim_time_s"] = round(s.boot_time, 1)
+    return _report(a, facts, ours, alt)
+
+
+def _say(s: Any, text: str) -> None:
+    print(f"[{s.boot_time:8.2f} s] {text}", file=sys.stderr, flush=True)
+
+
+def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: dict[str, Any],
+                            up: float) -> Path:  # fmt: skip
+    """Steps 1-3: the closed-loop excitation, identify, design; the design's path."""
+    from fuzzysmc.identify.closed_loop import ClosedLoopExcitation
+    from fuzzysmc.mavlink.manual import ClosedLoopThrust, fly_manual
+    from fuzzysmc.vehicles import load_vehicle
+
+    out: Path = a.out
+    # 1. excite (closed loop), logged as a tlog
+    _say(s, f"excitation: {a.excite_duration:g} s around {a.excite_depth:g} m")
+    plan = ClosedLoopExcitation(vehicle, depth=a.excite_depth, duration=a.excite_duration,
+                                bit=a.excite_bit, seed=a.seed)  # fmt: skip
+    s.record(out / "excite.tlog")
+    ex = fly_manual(s, ClosedLoopThrust(plan), plan.duration, a.rate, a.abort_depth,
+                    out / "excite.csv")  # fmt: skip
+    s.record(None)
+    facts["excite_end"] = ex.reason
+    facts["excite_depth_range_m"] = [round(min(ex.log.column("depth")), 3),
+                                     round(max(ex.log.column("depth")), 3)]  # fmt: skip
+    fly_manual(s, _Surface(up), a.surface_time, a.rate)
+
+    # 2. identify, 3. design at the rate it flies
+    ident = out / "identified.toml"
+    text, fixed = _identify(s, out / "excite.tlog", a.vehicle, vehicle, ident, out)
+    (out / "identify.txt").write_text(text)
+    facts["identify_fixed_at_prior"] = fixed or "none"
+    design = out / "design.toml"
+    (out / "design.txt").write_text(
+        _fuzzysmc(
+            s, "design", str(ident), "--step", f"{a.step:g}", "--out", str(design), "--force"
+        )  # fmt: skip
+    )
+    idv = load_vehicle(ident)
+    facts["identified"] = {"mass_kg": round(idv.mass, 3), "d_l": round(idv.d_l, 3),
+                           "d_q": round(idv.d_q, 3),
+                           "net_weight_N": round(idv.net_weight, 3)}  # fmt: skip
+    _say(s, f"identified {facts['identified']}; designed {design}")
+    return design
+
+
+def _report(a: argparse.Namespace, facts: dict[str, Any], ours: Any, alt: Any) -> dict[str, Any]:
+    """Judge both flights, write the table, the JSON and the figure; the summary."""
+    from fuzzysmc.mavlink.judge import judge_step
+
+    out: Path = a.out
     rows = {}
     flights = {"fuzzysmc (identified, designed)": ours.log, "ALT_HOLD": alt.log}
     for (name, log), res in zip(flights.items(), (ours, alt), strict=True):
         t, pwm = log.column("time"), log.column("pwm")
+        if len(t) < 2:
+            rows[name] = {k: math.nan for k in _KEYS} | {"end": res.reason}
+            continue
         r = judge_step(t, log.column("depth"), pwm, a.step,
                        t_first_thrust=_first_thrust(t, pwm))  # fmt: skip
         rows[name] = {**r, "end": res.reason}
@@ -346,6 +393,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--surface-time", type=float, default=25.0, help="surfacing between flights")
     p.add_argument("--abort-depth", type=float, default=15.0, help="stop a flight below (m)")
     p.add_argument("--seed", type=int, default=0, help="PRBS seed")
+    p.add_argument("--estimator", default="kalman", choices=("kalman", "model", "levant",
+                   "difference"), help="heave-rate estimator flown (default: kalman)")  # fmt: skip
+    p.add_argument("--design", type=Path, default=None,
+                   help="fly this scenario instead of excite -> identify -> design")  # fmt: skip
     a = p.parse_args(argv)
     a.sitl = a.sitl if a.sitl is not None else default_sitl()
     a.parm = a.parm if a.parm is not None else a.sitl.parent / "sub-6dof.parm"

@@ -6,7 +6,7 @@ What the outer-loop mode (:mod:`~fuzzysmc.mavlink.outer`), the excitation flight
 * **Time** is the autopilot's: ``time_boot_ms`` of the last message (s since boot). A loop that
   waits on it runs at the autopilot's speed, so a SITL run at ``--speedup N`` is flown as at 1.
 * **Depth** is pressure depth from ``SCALED_PRESSURE2`` (the external barometer):
-  ``z = (p - p_0)/(ρ g)`` with ``p_0`` the mean of the first samples, taken at the surface when
+  ``z = (p - p_0)/(ρ g)`` with ``p_0`` the mean of the first 20 samples, taken at the surface when
   the session starts (``ρ`` the vehicle's fluid density). Altitudes (``VFR_HUD.alt``,
   ``GLOBAL_POSITION_INT.alt``) are never taken as depth; the EKF's ``relative_alt`` is kept as
   :attr:`ArduSubSession.ekf_up` (m, up) for the outer loop's target frame and for comparison.
@@ -51,7 +51,7 @@ _STREAMS = {
     "SERVO_OUTPUT_RAW": 36,
     "GLOBAL_POSITION_INT": 33,
 }
-_P0_SAMPLES = 5
+_P0_SAMPLES = 20
 
 
 class SessionError(RuntimeError):
@@ -97,6 +97,7 @@ class ArduSubSession:
     p0: float = math.nan  # Pa, the surface pressure (zero depth)
     ekf_up: float = math.nan  # m, GLOBAL_POSITION_INT.relative_alt (up)
     servos: tuple[int, ...] = ()  # µs, servo1..servo16 raw
+    origin: bool = False  # the EKF origin is set (GPS_GLOBAL_ORIGIN received)
     texts: list[tuple[float, str]] = field(default_factory=list)
     _p0_samples: list[float] = field(default_factory=list)
     _tlog: Any = None
@@ -176,6 +177,8 @@ class ArduSubSession:
             self.servos = tuple(int(getattr(msg, f"servo{i}_raw", 0)) for i in range(1, 17))
         elif kind == "NAMED_VALUE_FLOAT" and msg.name == "PilotGain":
             self.pilot_gain = float(msg.value)
+        elif kind == "GPS_GLOBAL_ORIGIN":
+            self.origin = True
         elif kind == "STATUSTEXT":
             self.texts.append((self.boot_time, str(msg.text)))
 
@@ -195,18 +198,37 @@ class ArduSubSession:
                 raise SessionError(f"no {what} within {wait:g} s (wall clock)")
             self.pump()
 
+    def wait_origin(self, wait: float = 120.0) -> None:
+        """Wait (wall clock) until the EKF has set its origin: ``relative_alt`` before it is not
+        the altitude the EKF uses afterwards (with SITL's default home it jumps by 584 m)."""
+        self.pump_until(lambda: self.origin, wait, "EKF origin (GPS_GLOBAL_ORIGIN)")
+        self.wait_boot(self.boot_time + 2.0)
+
     def wait_boot(self, until: float, wall: float = 120.0) -> None:
         """Pump until the autopilot's clock reads ``until`` s since boot."""
         self.pump_until(lambda: self.boot_time >= until, wall, f"autopilot time {until:g} s")
 
     # -- depth --------------------------------------------------------------------------------
-    @property
-    def depth(self) -> float:
-        """Pressure depth (m, positive down) relative to the session's surface pressure."""
+    def _to_depth(self, pressure: float) -> float:
         v = self.vehicle
         rho = v.water_density if math.isfinite(v.water_density) else WATER_DENSITIES["sea"]
         g = v.gravity if math.isfinite(v.gravity) else STANDARD_GRAVITY
-        return float(depth_from_pressure(self.pressure, self.p0, rho, g))
+        return float(depth_from_pressure(pressure, self.p0, rho, g))
+
+    @property
+    def depth(self) -> float:
+        """Pressure depth (m, positive down) relative to the session's surface pressure."""
+        return self._to_depth(self.pressure)
+
+    @property
+    def surface_noise(self) -> float:
+        """Standard deviation (m) of the pressure depth over the samples that gave ``p_0``
+        (the vehicle still at the surface): the depth sensor's noise."""
+        z = [self._to_depth(p) for p in self._p0_samples]
+        if len(z) < 2:
+            return math.nan
+        mean = sum(z) / len(z)
+        return math.sqrt(sum((x - mean) ** 2 for x in z) / (len(z) - 1))
 
     def zero_depth(self, wall: float = 30.0) -> None:
         """Take the surface pressure anew: the mean of the next samples is depth 0."""
