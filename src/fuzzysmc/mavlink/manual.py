@@ -13,10 +13,9 @@ armed in MANUAL; the policies:
   ``fuzzysmc mavlink``, :func:`~fuzzysmc.mavlink.stepper.decide`) on its reference.
 
 **Pilot gain**: ArduSub scales ``z - 500`` by its pilot gain ``g`` (``NAMED_VALUE_FLOAT
-"PilotGain"``, ``JS_GAIN_DEFAULT`` 0.5 by default) before the motors. A thrust is therefore sent as
-``z = 500 + (z_1 - 500)/g`` with ``z_1`` the gain-1 command of
-:func:`~fuzzysmc.mavlink.mapping.thrust_to_z`, clamped to ``[0, 1000]``: the authority is reduced
-to the fraction ``g`` of full thrust, and the thrust logged is what the clamped ``z`` produces.
+"PilotGain"``, ``JS_GAIN_DEFAULT`` 0.5 by default) before the motors; a thrust is sent through
+:func:`~fuzzysmc.mavlink.mapping.thrust_to_z` with that gain: the authority is reduced to the
+fraction ``g`` of full thrust, and the thrust logged is what the sent ``z`` produces.
 
 Each period's row (:data:`FLIGHT_COLUMNS`) holds the depth, the thrust, ``z`` and the mean PWM of
 the vertical motor outputs (``SERVO_OUTPUT_RAW`` 5-8); a flight stops at ``duration``, beyond
@@ -34,7 +33,7 @@ from pathlib import Path
 from typing import Protocol
 
 from fuzzysmc.identify.closed_loop import ClosedLoopExcitation
-from fuzzysmc.mavlink.mapping import Z_MAX, Z_MIN, Z_NEUTRAL, thrust_to_z, z_to_thrust
+from fuzzysmc.mavlink.mapping import Z_NEUTRAL, thrust_to_z
 from fuzzysmc.mavlink.records import write_text_atomic
 from fuzzysmc.mavlink.session import ARDUSUB_MODE_NUMBERS, ArduSubSession
 from fuzzysmc.mavlink.stepper import ControllerStepper, RateEstimator, decide
@@ -81,14 +80,10 @@ def z_for_gain(vehicle: Vehicle, thrust: float, gain: float) -> tuple[int, float
     >>> from fuzzysmc.vehicles import load_vehicle
     >>> v = load_vehicle("bluerov2_heavy")
     >>> z_for_gain(v, 50.0, 1.0)[0], z_for_gain(v, 50.0, 0.5)[0], z_for_gain(v, 500.0, 0.5)[0]
-    (379, 258, 0)
+    (379, 257, 0)
     """
-    if not (0.0 < gain <= 1.0):
-        raise ValueError(f"pilot gain: must be in (0, 1], got {gain!r} (PilotGain)")
-    z1 = thrust_to_z(vehicle, thrust).z
-    z = int(round(Z_NEUTRAL + (z1 - Z_NEUTRAL) / gain))
-    z = min(max(z, Z_MIN), Z_MAX)
-    return z, z_to_thrust(vehicle, Z_NEUTRAL + gain * (z - Z_NEUTRAL))
+    cmd = thrust_to_z(vehicle, thrust, gain)
+    return cmd.z, cmd.thrust
 
 
 @dataclass
@@ -139,13 +134,14 @@ class ControllerThrust:
     estimator: RateEstimator
     vehicle: Vehicle
     reference: Reference
+    gain: float = 1.0  # the pilot gain (fly_manual keeps it current)
     _u_prev: float = 0.0
 
     def thrust(self, t: float, depth: float, fresh: bool) -> float:
         ref = self.reference.sample(t)
         r = (float(ref.z_d[0]), float(ref.zd_dot[0]), float(ref.zd_ddot[0]))
         d = decide(self.stepper, self.estimator, self.vehicle, t, r, depth, math.nan, fresh,
-                   self._u_prev, False)  # fmt: skip
+                   self._u_prev, False, self.gain)  # fmt: skip
         self._u_prev = d.commanded
         return d.request if d.status == "ok" else 0.0
 
@@ -239,6 +235,8 @@ def fly_manual(
             last_p = session.pressure_time
             if math.isfinite(session.pilot_gain):
                 gain = session.pilot_gain
+            if isinstance(policy, ControllerThrust):
+                policy.gain = gain
             request = policy.thrust(t, session.depth, fresh)
             z, thrust = z_for_gain(v, request, gain)
             session.manual_control(z)
