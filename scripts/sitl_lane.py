@@ -62,6 +62,8 @@ def default_sitl() -> Path:
 
 HOME = "-35.363261,149.165230,{alt},353"  # SITL's default location (sim_vehicle.py's CMAC)
 IDENTIFY_OPTIONS = ("--servo-signs", "1,1,1,1", "--no-fit-lag")
+SITL_WATER = 1024.0
+"""kg/m³: the density SITL's water barometer uses (sea water)."""
 """SITL's ``vectored_6dof`` drives its four vertical outputs alike (all above 1500 µs to dive, as
 measured), not with the real frame's alternating signs; its thrusters have no first-order lag
 that the log could separate from the transport delay (only their combination is determined)."""
@@ -143,11 +145,12 @@ _PRIOR = {"m + m_a": "mass", "d_l": "d_l", "d_q": "d_q", "W - B": "net_weight"}
 
 
 def _identify(session: Any, tlog: Path, name: str, prior: Any, ident: Path,
-              out: Path) -> tuple[str, list[str]]:  # fmt: skip
+              out: Path, density: float) -> tuple[str, list[str]]:  # fmt: skip
     """``fuzzysmc identify`` of the excitation log; a parameter it says the log does not excite
     is held at the prior's value in a second fit (and reported), so the path goes on."""
     args = ["identify", str(tlog), "--vehicle", name, "--out", str(ident), "--force",
-            "--no-figures", *IDENTIFY_OPTIONS, "--report", str(out / "identify_report")]  # fmt: skip
+            "--no-figures", *IDENTIFY_OPTIONS, f"--water-density={density:g}",
+            "--report", str(out / "identify_report")]  # fmt: skip
     try:
         return _fuzzysmc(session, *args), []
     except RuntimeError as exc:
@@ -247,9 +250,9 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
     wall0 = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="sitl_lane_") as tmp, \
             sitl(a.sitl, a.parm, a.home_alt, a.speedup, Path(tmp)) as port:  # fmt: skip
-        s = ArduSubSession(f"tcp:127.0.0.1:{port}", vehicle)
+        s = ArduSubSession(f"tcp:127.0.0.1:{port}", vehicle, density=a.density)
         s.open(wait=60.0)
-        s.request_streams(StreamRates(a.rate, a.rate, a.rate))
+        s.request_streams(StreamRates(a.pressure_rate, a.rate, a.rate))
         s.wait_origin()
         s.zero_depth()
         s.pump_until(lambda: math.isfinite(s.ekf_up), 30.0, "GLOBAL_POSITION_INT")
@@ -269,7 +272,7 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         else:
             design = a.design
             facts["design"] = f"given: {design}"
-        # flown at the rate it flies, its heave rate from a Kalman filter on the measured noise
+        # flown at the rate it flies, its heave rate from a filter told the measured noise
         noise = max(float(facts["surface_depth_noise_m"]), 0.005)
         sc = fuzzysmc.load_scenario(design, overrides={
             "simulation.dt": 1.0 / a.rate, "estimator.kind": a.estimator,
@@ -331,7 +334,7 @@ def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: 
 
     # 2. identify, 3. design at the rate it flies
     ident = out / "identified.toml"
-    text, fixed = _identify(s, out / "excite.tlog", a.vehicle, vehicle, ident, out)
+    text, fixed = _identify(s, out / "excite.tlog", a.vehicle, vehicle, ident, out, a.density)
     (out / "identify.txt").write_text(text)
     facts["identify_fixed_at_prior"] = fixed or "none"
     design = out / "design.toml"
@@ -388,13 +391,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--duration", type=float, default=90.0, help="each step flight (s)")
     p.add_argument("--rate", type=float, default=20.0, help="control and stream rate (Hz)")
     p.add_argument("--excite-depth", type=float, default=3.5, help="excitation hold depth (m)")
-    p.add_argument("--excite-duration", type=float, default=70.0, help="excitation (s)")
+    p.add_argument("--excite-duration", type=float, default=60.0, help="excitation (s)")
     p.add_argument("--excite-bit", type=float, default=1.0, help="PRBS bit (s)")
     p.add_argument("--surface-time", type=float, default=25.0, help="surfacing between flights")
     p.add_argument("--abort-depth", type=float, default=15.0, help="stop a flight below (m)")
     p.add_argument("--seed", type=int, default=0, help="PRBS seed")
-    p.add_argument("--estimator", default="kalman", choices=("kalman", "model", "levant",
-                   "difference"), help="heave-rate estimator flown (default: kalman)")  # fmt: skip
+    p.add_argument("--pressure-rate", type=float, default=10.0,
+                   help="SCALED_PRESSURE2 rate (Hz; SITL's barometer updates at 10 Hz)")  # fmt: skip
+    p.add_argument("--density", type=float, default=SITL_WATER,
+                   help="water density of the pressure depth (kg/m^3; default: SITL's 1024)")  # fmt: skip
+    p.add_argument("--estimator", default="model", choices=("kalman", "model", "levant",
+                   "difference"), help="heave-rate estimator flown (default: model)")  # fmt: skip
     p.add_argument("--design", type=Path, default=None,
                    help="fly this scenario instead of excite -> identify -> design")  # fmt: skip
     a = p.parse_args(argv)
@@ -404,7 +411,8 @@ def main(argv: list[str] | None = None) -> int:
         if not path.is_file():
             print(f"error: {what}: no such file {path}", file=sys.stderr)
             return 2
-    for name in ("speedup", "duration", "rate", "excite_duration", "surface_time"):
+    for name in ("speedup", "duration", "rate", "excite_duration", "surface_time", "pressure_rate",
+                 "density"):  # fmt: skip
         v = getattr(a, name)
         if not (math.isfinite(v) and v > 0):
             print(f"error: --{name.replace('_', '-')}: must be finite and > 0, got {v}",

@@ -77,6 +77,9 @@ class ArduSubSession:
         pymavlink URL (``tcp:127.0.0.1:5760`` for SITL).
     vehicle
         Its fluid density and gravity turn pressure into depth.
+    density
+        The water density (kg/m³) instead of the vehicle file's (ArduSub SITL's water is
+        1024 kg/m³).
     source_system, source_component
         Our ids (ArduSub takes ``MANUAL_CONTROL`` from ``SYSID_MYGCS``, 255 by default).
     """
@@ -85,6 +88,7 @@ class ArduSubSession:
     vehicle: Vehicle
     source_system: int = 255
     source_component: int = 190
+    density: float | None = None  # kg/m^3 of the pressure depth; None: the vehicle file's
     conn: Any = None
     system: int | None = None
     component: int = 1
@@ -212,6 +216,8 @@ class ArduSubSession:
     def _to_depth(self, pressure: float) -> float:
         v = self.vehicle
         rho = v.water_density if math.isfinite(v.water_density) else WATER_DENSITIES["sea"]
+        if self.density is not None:
+            rho = self.density
         g = v.gravity if math.isfinite(v.gravity) else STANDARD_GRAVITY
         return float(depth_from_pressure(pressure, self.p0, rho, g))
 
