@@ -122,3 +122,24 @@ def test_judge_overshoot_and_never_settling() -> None:
     assert math.isnan(r["settling"])
     with pytest.raises(ValueError, match="equal lengths"):
         judge_step(t, z[:-1], t, 5.0)
+
+
+def test_cli_refusals_exit_2_naming_the_flag(capsys: pytest.CaptureFixture[str]) -> None:
+    from fuzzysmc.cli import main
+
+    assert main(["mavlink-outer", "paper_case1_smc", "--connect", "tcp:127.0.0.1:1",
+                 "--rate", "0"]) == 2  # fmt: skip
+    assert "--rate: must be finite and > 0 Hz" in capsys.readouterr().err
+    assert main(["mavlink-excite", "bluerov2_heavy", "--connect", "tcp:127.0.0.1:1",
+                 "--closed-loop", "--tlog", "x.tlog", "--amplitude", "3"]) == 2  # fmt: skip
+    assert "amplitude: must be in (0, 1]" in capsys.readouterr().err
+
+
+def test_cli_without_a_vehicle_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    from fuzzysmc.cli import main
+
+    pytest.importorskip("pymavlink")
+    code = main(["mavlink-outer", "paper_case1_smc", "--connect", "tcp:127.0.0.1:1",
+                 "--wait", "0.5"])  # fmt: skip
+    assert code == 2
+    assert "cannot connect to tcp:127.0.0.1:1" in capsys.readouterr().err
