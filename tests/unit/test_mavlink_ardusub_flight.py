@@ -120,6 +120,10 @@ def test_judge_overshoot_and_never_settling() -> None:
     r = judge_step(t, z, np.full(t.size, 1500.0), 5.0)
     assert r["overshoot_pct"] == pytest.approx(10.0, rel=1e-3)
     assert math.isnan(r["settling"])
+    # entering the band only in the log's last seconds is not settling
+    late = np.where(t < 57.0, 4.0, 5.0)
+    assert math.isnan(judge_step(t, late, np.full(t.size, 1500.0), 5.0)["settling"])
+    assert judge_step(t, late, np.full(t.size, 1500.0), 5.0, min_stay=2.0)["settling"] == 57.0
     with pytest.raises(ValueError, match="equal lengths"):
         judge_step(t, z[:-1], t, 5.0)
 

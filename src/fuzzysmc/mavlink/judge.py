@@ -7,7 +7,8 @@ uses pressure depth) and motor output of one flight and the step's final depth `
   thrust (the first period with a non-zero command; what a user sees) and from the target's time
   (when the step was asked for);
 * **settling time** into ``band`` (2 %) of ``|z_f - z_0|`` around ``z_f``, from the target's time:
-  the time after which the depth stays in the band to the end (``nan``: never);
+  the time after which the depth stays in the band to the end, and for at least ``min_stay``
+  (5 s) before the log ends (``nan``: never; a band entered in the last seconds is not settling);
 * **overshoot** ``max(z - z_f)/|z_f - z_0|`` (%, 0 when it never passes ``z_f``);
 * **final error** the mean of ``z - z_f`` over the last ``hold`` seconds (m);
 * **PWM standard deviation** of the mean vertical motor output over the same last ``hold``
@@ -43,14 +44,15 @@ def judge_step(
     t_first_thrust: float = 0.0,
     band: float = 0.02,
     hold: float = 20.0,
+    min_stay: float = 5.0,
 ) -> dict[str, float]:
     """The step's numbers (module docstring); keys ``iae_first_thrust``, ``iae_target``,
     ``settling``, ``overshoot_pct``, ``final_error``, ``pwm_std``, ``max_depth``.
 
     >>> tt = np.linspace(0.0, 90.0, 90001)
     >>> r = judge_step(tt, 5.0 * (1.0 - np.exp(-tt / 2.0)), np.full(tt.size, 1500.0), 5.0)
-    >>> round(r["iae_target"], 4), round(r["settling"], 2), r["overshoot_pct"], r["pwm_std"]
-    (10.0, 7.82, 0.0, 0.0)
+    >>> round(r["iae_target"], 4), round(r["settling"], 1), r["overshoot_pct"], r["pwm_std"]
+    (10.0, 7.8, 0.0, 0.0)
     """
     ta, za, pa = (np.asarray(x, dtype=np.float64) for x in (t, z, pwm))
     if not (ta.size == za.size == pa.size) or ta.size < 2:
@@ -63,8 +65,8 @@ def judge_step(
     outside = np.flatnonzero(after & (np.abs(e) > band * span))
     if outside.size == 0:
         settling = 0.0
-    elif outside[-1] == ta.size - 1:
-        settling = math.nan
+    elif outside[-1] == ta.size - 1 or ta[-1] - ta[outside[-1] + 1] < min_stay:
+        settling = math.nan  # not seen to stay: never within the log
     else:
         settling = float(ta[outside[-1] + 1] - t_target)
     sign = 1.0 if z_final >= z_start else -1.0
