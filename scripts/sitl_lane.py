@@ -201,6 +201,7 @@ def _figure(path: Path, flights: dict[str, Any], step: float) -> None:
     ax[0].invert_yaxis()
     ax[0].set_ylabel("depth (m, down)")
     ax[1].set_ylabel("thrust command (N, down)")
+    ax[1].set_title("ALT_HOLD: no thrust command sent (ArduSub's own controller)", fontsize=8)
     ax[2].set_ylabel("vertical PWM (µs)")
     ax[2].set_xlabel("time since the step (s, autopilot clock)")
     for a in ax:
@@ -246,7 +247,9 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
     out: Path = a.out
     out.mkdir(parents=True, exist_ok=True)
     vehicle = load_vehicle(a.vehicle)
-    facts: dict[str, Any] = {"sitl": str(a.sitl), "speedup": a.speedup, "home_alt_m": a.home_alt}
+    facts: dict[str, Any] = {
+        "sitl": os.path.relpath(a.sitl, REPO), "speedup": a.speedup, "home_alt_m": a.home_alt,
+    }  # fmt: skip
     wall0 = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="sitl_lane_") as tmp, \
             sitl(a.sitl, a.parm, a.home_alt, a.speedup, Path(tmp)) as port:  # fmt: skip
