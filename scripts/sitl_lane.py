@@ -176,6 +176,19 @@ class _Surface:
         return 0.0
 
 
+def _smooth(t: list[float], z: list[float], window: float) -> list[float]:
+    """The centred moving average of ``z`` over ``window`` seconds (``0``: ``z`` itself)."""
+    if window <= 0.0:
+        return z
+    import numpy as np
+
+    ta, za = np.asarray(t), np.asarray(z)
+    lo = np.searchsorted(ta, ta - window / 2.0, side="left")
+    hi = np.searchsorted(ta, ta + window / 2.0, side="right")
+    c = np.concatenate([[0.0], np.cumsum(za)])
+    return list((c[hi] - c[lo]) / (hi - lo))
+
+
 def _first_thrust(t: list[float], pwm: list[float]) -> float:
     base = next((p for p in pwm if math.isfinite(p)), 1500.0)
     for ti, p in zip(t, pwm, strict=True):
@@ -366,9 +379,10 @@ def _report(a: argparse.Namespace, facts: dict[str, Any], ours: Any, alt: Any) -
         if len(t) < 2:
             rows[name] = {k: math.nan for k in _KEYS} | {"end": res.reason}
             continue
-        r = judge_step(t, log.column("depth"), pwm, a.step,
+        r = judge_step(t, _smooth(t, log.column("depth"), a.smooth), pwm, a.step,
                        t_first_thrust=_first_thrust(t, pwm))  # fmt: skip
         rows[name] = {**r, "end": res.reason}
+    facts["judged_on"] = f"pressure depth, centred {a.smooth:g} s moving average"
     facts["step_reached"] = {k: r["max_depth"] >= 0.95 * a.step for k, r in rows.items()}
     _figure(out / "lane.png", dict(zip(("fuzzysmc", "ALT_HOLD"), flights.values(), strict=True)),
             a.step)  # fmt: skip
@@ -405,6 +419,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="water density of the pressure depth (kg/m^3; default: SITL's 1024)")  # fmt: skip
     p.add_argument("--estimator", default="model", choices=("kalman", "model", "levant",
                    "difference"), help="heave-rate estimator flown (default: model)")  # fmt: skip
+    p.add_argument("--smooth", type=float, default=1.0,
+                   help="judge the depth's centred moving average over this window (s; SITL's "
+                   "pressure depth has about 8 cm of noise; 0: raw)")  # fmt: skip
     p.add_argument("--design", type=Path, default=None,
                    help="fly this scenario instead of excite -> identify -> design")  # fmt: skip
     a = p.parse_args(argv)
