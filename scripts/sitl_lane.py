@@ -409,7 +409,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rate", type=float, default=20.0, help="control and stream rate (Hz)")
     p.add_argument("--excite-depth", type=float, default=3.5, help="excitation hold depth (m)")
     p.add_argument("--excite-duration", type=float, default=60.0, help="excitation (s)")
-    p.add_argument("--excite-bit", type=float, default=1.0, help="PRBS bit (s)")
+    p.add_argument("--excite-bit", type=float, default=0.5, help="PRBS bit (s)")
     p.add_argument("--surface-time", type=float, default=25.0, help="surfacing between flights")
     p.add_argument("--abort-depth", type=float, default=15.0, help="stop a flight below (m)")
     p.add_argument("--seed", type=int, default=0, help="PRBS seed")
