@@ -83,7 +83,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     p.add_argument("--duration", type=float, default=80.0, metavar="S", help="length (s)")
     p.add_argument("--amplitude", type=float, default=0.3, metavar="F",
                    help="PRBS amplitude, fraction of the smaller thrust limit (default: 0.3)")  # fmt: skip
-    p.add_argument("--bit", type=float, default=1.0, metavar="S", help="PRBS bit (default: 1)")
+    p.add_argument("--bit", type=float, default=0.5, metavar="S", help="PRBS bit (default: 0.5)")
     p.add_argument("--omega", type=float, default=0.8, metavar="RAD/S",
                    help="the weak loop's natural frequency (default: 0.8)")  # fmt: skip
     p.add_argument("--seed", type=int, default=0, help="seed of the PRBS (default: 0)")
