@@ -25,6 +25,7 @@ import traceback
 from types import ModuleType
 
 from fuzzysmc.cli import (
+    ardusub,
     core,
     design,
     export_c,
@@ -59,6 +60,7 @@ COMMANDS: tuple[ModuleType, ...] = (
     vehicles,  # identify, excite
     new,  # new
     mavlink,  # mavlink, mavlink-sim
+    ardusub,  # mavlink-outer, mavlink-excite
     tune,  # tune, tune-suite
     design,  # design
     montecarlo,  # montecarlo, report

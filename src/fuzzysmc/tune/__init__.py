@@ -4,7 +4,7 @@
 (:mod:`fuzzysmc.scenario.tunespace`), with the scenario's ``[tune]`` choices, on common random
 numbers; stores every evaluation; re-evaluates the tuned and the hand-picked controllers on held-out
 runs; and writes the outputs (:mod:`fuzzysmc.tune.report`). ``fuzzysmc tune`` and ``tune-suite``
-(:mod:`fuzzysmc.cli_tune`) are its command line. See ``docs/tuning.md``.
+(:mod:`fuzzysmc.cli.tune`) are its command line. See ``docs/tuning.md``.
 """
 
 from __future__ import annotations
