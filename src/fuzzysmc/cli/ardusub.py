@@ -18,8 +18,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from fuzzysmc.errors import CommandError
 from fuzzysmc.cli.options import add_force, formatter
+from fuzzysmc.errors import CommandError
 from fuzzysmc.outfile import claim
 
 __all__ = ["cmd_mavlink_excite", "cmd_mavlink_outer", "register"]

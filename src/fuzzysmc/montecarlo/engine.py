@@ -313,7 +313,13 @@ class _QuietLogs:
 @contextlib.contextmanager
 def _quiet_shutdown(interrupted: bool, quiet: _QuietLogs) -> Iterator[None]:
     """After Ctrl-C, close the cluster without its log lines (workers being killed, lost
-    connections) and without a second interrupt breaking the shutdown half-way."""
+    connections) and without a second interrupt breaking the shutdown half-way.
+
+    The loggers stay silenced after an interrupt: the client's background I/O loop can still
+    report a connection it lost (``tornado.application ... Stream is closed``) after ``close()``
+    returns, on a loaded machine seconds later, in the middle of the resume hint. An interrupted
+    process is about to exit; a caller that goes on after :class:`StudyInterrupted` finds these
+    three loggers at a level above CRITICAL (set them back to see their lines again)."""
     if not interrupted:
         quiet.off()
         yield
@@ -323,5 +329,3 @@ def _quiet_shutdown(interrupted: bool, quiet: _QuietLogs) -> Iterator[None]:
         yield
     except KeyboardInterrupt:  # a second Ctrl-C while closing: the workers die with us anyway
         pass
-    finally:
-        quiet.off()
