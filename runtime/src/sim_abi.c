@@ -47,6 +47,11 @@
     X(fsmc_smc_cfg_t, gain, const fsmc_fis_t *) \
     X(fsmc_smc_cfg_t, d_l_hat, fsmc_real_t) \
     X(fsmc_smc_cfg_t, net_weight_hat, fsmc_real_t) \
+    X(fsmc_smc_cfg_t, bias_rate, fsmc_real_t) \
+    X(fsmc_smc_cfg_t, bias_min, fsmc_real_t) \
+    X(fsmc_smc_cfg_t, bias_max, fsmc_real_t) \
+    X(fsmc_smc_cfg_t, bias_init, fsmc_real_t) \
+    X(fsmc_smc_cfg_t, dt, fsmc_real_t) \
     X(fsmc_pid_cfg_t, kp, fsmc_real_t) \
     X(fsmc_pid_cfg_t, ki, fsmc_real_t) \
     X(fsmc_pid_cfg_t, kd, fsmc_real_t) \
@@ -140,6 +145,8 @@
     X(fsmc_ref_t, amplitude, fsmc_real_t) \
     X(fsmc_ref_t, period, fsmc_real_t) \
     X(fsmc_ref_t, phase, fsmc_real_t) \
+    X(fsmc_ref_t, rate_limit, fsmc_real_t) \
+    X(fsmc_ref_t, accel_limit, fsmc_real_t) \
     X(fsmc_sim_run_t, plant, fsmc_plant_t) \
     X(fsmc_sim_run_t, actuator, fsmc_actuator_cfg_t) \
     X(fsmc_sim_run_t, dist, fsmc_dist_t) \
@@ -182,6 +189,7 @@
     X(fsmc_sim_metrics_t, max_error_after_reach, fsmc_real_t) \
     X(fsmc_sim_metrics_t, effort, fsmc_real_t) \
     X(fsmc_sim_metrics_t, chattering, fsmc_real_t) \
+    X(fsmc_sim_metrics_t, reversals, fsmc_real_t) \
     X(fsmc_sim_metrics_t, u_peak, fsmc_real_t) \
     X(fsmc_sim_metrics_t, w_peak, fsmc_real_t) \
     X(fsmc_sim_metrics_t, status, int32_t) \

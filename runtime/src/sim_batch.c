@@ -362,7 +362,8 @@ static void fsmc_sim_one_(const fsmc_sim_ctrl_ *tmpl, fsmc_real_t phi,
         }
         --st.keep;
         if (out->metrics != 0) {
-            fsmc_metrics_push(&st.acc, st.x[0], p.z_d, st.x[1], p.u_s, p.c.s, p.c.s_nom);
+            fsmc_metrics_push(&st.acc, st.x[0], p.z_d, st.x[1], p.u_s, p.u_a, p.c.s,
+                              p.c.s_nom);
         }
         fsmc_sim_integrate_(&st, cfg, run, k, &p); /* 4. */
         /* 6. divergence check after the integration of period k (z and w, as the reference) */

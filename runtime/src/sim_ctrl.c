@@ -24,10 +24,13 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
     c->kind = cfg->kind;
     c->has_est = 0;
     switch (cfg->kind) {
-    case FSMC_CTRL_SMC:
+    case FSMC_CTRL_SMC: {
+        fsmc_smc_cfg_t g = cfg->smc;
+        g.dt = dt;
         *phi = cfg->smc.phi;
-        st = fsmc_smc_init(&c->smc, &cfg->smc);
+        st = fsmc_smc_init(&c->smc, &g);
         break;
+    }
     case FSMC_CTRL_PID: {
         fsmc_pid_cfg_t pid = cfg->pid;
         pid.dt = dt;
@@ -163,6 +166,8 @@ void fsmc_sim_ctrl_reset_(fsmc_sim_ctrl_ *c)
 fsmc_real_t fsmc_sim_replay_dt_(const fsmc_sim_ctrl_cfg_t *ctrl)
 {
     switch (ctrl->kind) {
+    case FSMC_CTRL_SMC:
+        return ctrl->smc.dt;
     case FSMC_CTRL_PID:
         return ctrl->pid.dt;
     case FSMC_CTRL_STSMC:

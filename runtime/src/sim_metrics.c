@@ -38,11 +38,14 @@ void fsmc_metrics_init(fsmc_metrics_acc_t *acc, fsmc_real_t dt, fsmc_real_t phi,
     acc->os_max = FSMC_R(0.0);
     acc->u_peak = FSMC_R(0.0);
     acc->w_peak = FSMC_R(0.0);
+    acc->thrust_sign = 0;
+    acc->n_reversals = 0;
 }
 
 void fsmc_metrics_push(fsmc_metrics_acc_t *acc, fsmc_real_t z, fsmc_real_t z_d, fsmc_real_t w,
-                       fsmc_real_t u_s, fsmc_real_t s, fsmc_real_t s_nom)
+                       fsmc_real_t u_s, fsmc_real_t u_a, fsmc_real_t s, fsmc_real_t s_nom)
 {
+    const int32_t sgn = (u_a > FSMC_R(0.0)) ? 1 : ((u_a < FSMC_R(0.0)) ? -1 : 0);
     const fsmc_real_t t = (fsmc_real_t)acc->n * acc->dt; /* s */
     const fsmc_real_t e = z - z_d;                        /* m */
     const fsmc_real_t ae = FSMC_FABS(e);
@@ -78,6 +81,12 @@ void fsmc_metrics_push(fsmc_metrics_acc_t *acc, fsmc_real_t z, fsmc_real_t z_d, 
         acc->sum_du = acc->sum_du + FSMC_FABS(u_s - acc->u_last);
     }
     acc->u_last = u_s;
+    if (sgn != 0) {
+        if (acc->thrust_sign != 0 && sgn != acc->thrust_sign) {
+            acc->n_reversals = acc->n_reversals + 1;
+        }
+        acc->thrust_sign = sgn;
+    }
     if (acc->reached) {
         acc->sum_sq_after = acc->sum_sq_after + esq;
         acc->max_after = (ae > acc->max_after) ? ae : acc->max_after;
@@ -98,6 +107,7 @@ void fsmc_metrics_finish(const fsmc_metrics_acc_t *acc, int32_t diverged,
         out->overshoot_pct = out->iae = out->ise = out->itae = nan;
         out->rms_after_reach = out->max_error_after_reach = nan;
         out->effort = out->chattering = out->u_peak = out->w_peak = nan;
+        out->reversals = nan;
         out->status = diverged ? FSMC_METRIC_DIVERGED : FSMC_METRIC_NEVER_REACHED;
         return;
     }
@@ -125,6 +135,7 @@ void fsmc_metrics_finish(const fsmc_metrics_acc_t *acc, int32_t diverged,
     }
     out->effort = acc->sum_abs_u * dt;
     out->chattering = acc->sum_du / ((fsmc_real_t)acc->n * dt);
+    out->reversals = FSMC_R(60.0) * (fsmc_real_t)acc->n_reversals / ((fsmc_real_t)acc->n * dt);
     out->u_peak = acc->u_peak;
     out->w_peak = acc->w_peak;
     if (diverged) {

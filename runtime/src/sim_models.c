@@ -16,7 +16,8 @@ fsmc_status_t fsmc_ref_check(const fsmc_ref_t *ref)
     }
     switch (ref->kind) {
     case FSMC_REF_STEP:
-        return (isfinite(ref->z_start) && isfinite(ref->z_final) && isfinite(ref->t_step))
+        return (isfinite(ref->z_start) && isfinite(ref->z_final) && isfinite(ref->t_step) &&
+                ref->rate_limit >= FSMC_R(0.0) && ref->accel_limit >= FSMC_R(0.0))
                    ? FSMC_OK
                    : FSMC_ERR_CONFIG;
     case FSMC_REF_SMOOTH_STEP:
@@ -34,9 +35,62 @@ fsmc_status_t fsmc_ref_check(const fsmc_ref_t *ref)
     }
 }
 
+/* A shaping limit: 0 (zero-initialised) and inf mean none. */
+static fsmc_real_t fsmc_ref_limit_(fsmc_real_t x)
+{
+    return (x > FSMC_R(0.0)) ? x : (fsmc_real_t)INFINITY;
+}
+
+/* The shaped step (sim_model.h), tp = t - t_step [s]. */
+static void fsmc_ref_shaped_(const fsmc_ref_t *ref, fsmc_real_t tp, fsmc_real_t *z_d,
+                             fsmc_real_t *zd_dot, fsmc_real_t *zd_ddot)
+{
+    const fsmc_real_t z0 = ref->z_start;
+    const fsmc_real_t dist = FSMC_FABS(ref->z_final - ref->z_start); /* m */
+    const fsmc_real_t a = fsmc_ref_limit_(ref->accel_limit);         /* m/s^2 */
+    const fsmc_real_t v = fsmc_ref_limit_(ref->rate_limit);          /* m/s */
+    const fsmc_real_t sg = (ref->z_final >= ref->z_start) ? FSMC_R(1.0) : FSMC_R(-1.0);
+    const fsmc_real_t root = FSMC_SQRT(dist * a);
+    const fsmc_real_t vp = (v <= root) ? v : root; /* m/s, min(rate_limit, sqrt(D a)) */
+    fsmc_real_t ta = FSMC_R(0.0);
+    fsmc_real_t tc = FSMC_R(0.0);
+    fsmc_real_t r;
+    if (vp != FSMC_R(0.0)) {
+        ta = vp / a;
+        tc = (dist - vp * vp / a) / vp;
+    }
+    if (tp < FSMC_R(0.0)) {
+        *z_d = z0;
+        *zd_dot = FSMC_R(0.0);
+        *zd_ddot = FSMC_R(0.0);
+    } else if (tp < ta) {
+        *z_d = z0 + sg * (FSMC_R(0.5) * a * tp * tp);
+        *zd_dot = sg * (a * tp);
+        *zd_ddot = sg * a;
+    } else if (tp < ta + tc) {
+        *z_d = z0 + sg * (FSMC_R(0.5) * vp * ta + vp * (tp - ta));
+        *zd_dot = sg * vp;
+        *zd_ddot = FSMC_R(0.0);
+    } else if ((r = ta + tc + ta - tp) > FSMC_R(0.0)) {
+        *z_d = z0 + sg * (dist - FSMC_R(0.5) * a * r * r);
+        *zd_dot = sg * (a * r);
+        *zd_ddot = -sg * a;
+    } else {
+        *z_d = z0 + sg * dist;
+        *zd_dot = FSMC_R(0.0);
+        *zd_ddot = FSMC_R(0.0);
+    }
+}
+
 void fsmc_ref_eval(const fsmc_ref_t *ref, fsmc_real_t t, fsmc_real_t *z_d, fsmc_real_t *zd_dot,
                    fsmc_real_t *zd_ddot)
 {
+    if (ref->kind == FSMC_REF_STEP &&
+        (isfinite(fsmc_ref_limit_(ref->rate_limit)) ||
+         isfinite(fsmc_ref_limit_(ref->accel_limit)))) {
+        fsmc_ref_shaped_(ref, t - ref->t_step, z_d, zd_dot, zd_ddot);
+        return;
+    }
     if (ref->kind == FSMC_REF_SINE) {
         const fsmc_real_t om = FSMC_TWO_PI / ref->period; /* rad/s */
         const fsmc_real_t arg = om * t + ref->phase;       /* rad */

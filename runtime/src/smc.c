@@ -122,6 +122,15 @@ fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg)
         !isfinite(cfg->net_weight_hat)) {
         return FSMC_ERR_CONFIG;
     }
+    if (isnan(cfg->bias_rate) || cfg->bias_rate < FSMC_R(0.0) || !isfinite(cfg->bias_rate)) {
+        return FSMC_ERR_CONFIG;
+    }
+    if (cfg->bias_rate > FSMC_R(0.0) &&
+        (!isfinite(cfg->dt) || !(cfg->dt > FSMC_R(0.0)) || !isfinite(cfg->bias_init) ||
+         isnan(cfg->bias_min) || isnan(cfg->bias_max) || !(cfg->bias_min <= cfg->bias_init) ||
+         !(cfg->bias_init <= cfg->bias_max))) {
+        return FSMC_ERR_CONFIG;
+    }
     if (cfg->switching != FSMC_SW_SAT && cfg->switching != FSMC_SW_SIGN &&
         cfg->switching != FSMC_SW_TANH) {
         return FSMC_ERR_CONFIG;
@@ -139,6 +148,7 @@ fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg)
     obj->neg_sigma = -cfg->sigma;
     obj->share_inputs = fsmc_fis_same_inputs(cfg->slope, cfg->intercept);
     obj->share_rules = fsmc_smc_share_rules_(cfg->slope, cfg->intercept);
+    obj->bias_gain = (cfg->bias_rate > FSMC_R(0.0)) ? cfg->bias_rate * cfg->dt : FSMC_R(0.0);
     fsmc_smc_reset(obj);
     return FSMC_OK;
 }
@@ -148,6 +158,7 @@ void fsmc_smc_reset(fsmc_smc_t *obj)
     if (obj != 0) {
         obj->started = 0;
         obj->gate_latched = 0;
+        obj->bias = (obj->cfg.bias_rate > FSMC_R(0.0)) ? obj->cfg.bias_init : FSMC_R(0.0);
     }
 }
 
@@ -227,6 +238,9 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     /* N, equivalent control of Eq. (12) with the model estimates */
     u_eq = fsmc_model_force(cfg->c_hat, cfg->d_l_hat, cfg->net_weight_hat, w) + cfg->d_hat +
            cfg->m_hat * (zd_ddot - cfg->sigma * lam * e_dot);
+    if (cfg->bias_rate > FSMC_R(0.0)) {
+        u_eq = u_eq + obj->bias; /* N, offset removal's bias estimate, fed forward */
+    }
     /* N, switching term, Eqs. (6), (10) */
     u_sw = obj->neg_sigma * k * fsmc_surface_switch(cfg->switching, s / cfg->phi);
     u = u_eq + u_sw;
@@ -237,6 +251,13 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     if (!obj->started) {
         obj->started = 1;
         obj->gate_latched = quadrant;
+    }
+    if (cfg->bias_rate > FSMC_R(0.0) && FSMC_FABS(s) < cfg->phi) {
+        /* conditional integrator inside the boundary layer, clamped (no wind-up) */
+        fsmc_real_t b = obj->bias - cfg->sigma * obj->bias_gain * s;
+        b = (b >= cfg->bias_min) ? b : cfg->bias_min;
+        b = (b <= cfg->bias_max) ? b : cfg->bias_max;
+        obj->bias = b;
     }
     out->u = u;
     out->s = s;

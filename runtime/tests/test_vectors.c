@@ -282,11 +282,11 @@ static void replay_metrics(void)
         const fsmc_real_t *cfg = gv_met_cfg + 3 * c; /* dt phi diverged */
         fsmc_metrics_acc_t acc;
         fsmc_sim_metrics_t m;
-        fsmc_real_t got[14];
+        fsmc_real_t got[15];
         fsmc_metrics_init(&acc, cfg[0], cfg[1], &gv_met_ref[c]);
         for (i = 0; i < gv_met_len[c]; ++i, ++k) {
             const fsmc_real_t *a = gv_met_in + 6 * k; /* z z_d w u s s_nom */
-            fsmc_metrics_push(&acc, a[0], a[1], a[2], a[3], a[4], a[5]);
+            fsmc_metrics_push(&acc, a[0], a[1], a[2], a[3], a[3], a[4], a[5]);
         }
         fsmc_metrics_finish(&acc, cfg[2] != FSMC_R(0.0) ? 1 : 0, &m);
         got[0] = m.t_reach;
@@ -301,11 +301,12 @@ static void replay_metrics(void)
         got[9] = m.max_error_after_reach;
         got[10] = m.effort;
         got[11] = m.chattering;
-        got[12] = m.u_peak;
-        got[13] = m.w_peak;
+        got[12] = m.reversals;
+        got[13] = m.u_peak;
+        got[14] = m.w_peak;
         TU_CHECK(m.status == gv_met_status[c], "metrics %d: status %d, expected %d", c,
                  (int)m.status, gv_met_status[c]);
-        check_row("metrics", c, 0, got, gv_met_out + 14 * c, 14);
+        check_row("metrics", c, 0, got, gv_met_out + 15 * c, 15);
     }
 }
 

@@ -212,6 +212,8 @@ def runs_array(
             ref.amplitude,
             ref.period,
             ref.phase,
+            ref.rate_limit,
+            ref.accel_limit,
         )
         row["z0"], row["w0"], row["depth_limit"] = p.z0, p.w0, p.depth_limit
         row["hold_steps"] = hs

@@ -36,6 +36,7 @@ __all__ = [
     "has_sliding_surface",
     "key_metrics",
     "run_status",
+    "thrust_reversals",
 ]
 
 BAND_FRACTION = 0.02  # the 2 % band of t_band and t_settle
@@ -85,6 +86,7 @@ METRIC_TABLE: tuple[MetricInfo, ...] = (
     MetricInfo("max_error_after_reach", "m", "max |e| after reach (m)", "lower"),
     MetricInfo("effort", "N s", "effort (N s)", "lower", _BOTH),
     MetricInfo("chattering", "N/s", "chattering (N/s)", "lower", _BOTH),
+    MetricInfo("reversals", "1/min", "reversals (1/min)", "lower", _BOTH),
     MetricInfo("u_peak", "N", "u_peak (N)", "lower", _BOTH),
     MetricInfo("w_peak", "m/s", "w_peak (m/s)", "none"),
 )
@@ -123,6 +125,7 @@ class Metrics:
     max_error_after_reach: float
     effort: float
     chattering: float
+    reversals: float
     u_peak: float
     w_peak: float
     status: str  # one of STATUSES (run_status)
@@ -139,7 +142,7 @@ class Metrics:
         """Inverse of :meth:`to_dict`."""
         kw: dict[str, Any] = {}
         for f in fields(cls):
-            v = data[f.name]
+            v = data[f.name] if f.name == "status" else data.get(f.name)  # older files: NaN
             kw[f.name] = v if f.name == "status" else (math.nan if v is None else float(v))
         return cls(**kw)
 
@@ -184,6 +187,27 @@ def run_status(*, diverged: bool, has_surface: bool, t_reach: float, t_band: flo
     if has_surface:
         return "ok" if math.isfinite(t_reach) else "never_reached"
     return "ok" if math.isfinite(t_band) else "never_in_band"
+
+
+def thrust_reversals(thrust: FloatArray, dt: float) -> float:
+    """Reversals of the produced thrust per minute (1/min): the samples whose sign (zeros, the
+    dead-band, skipped) differs from the last non-zero one, over the duration ``n dt`` of the
+    samples (NaN without samples). Each is one reversal of the propeller through its dead-band,
+    what wears an ESC; the count per minute does not depend on the control rate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> thrust_reversals(np.array([0.0, 2.0, 0.0, -1.0, -3.0, 0.0, 4.0, 1.0, 0.0, 0.0]), 6.0)
+    2.0
+    """
+    n = thrust.shape[0]
+    if n == 0:
+        return math.nan
+    sgn = np.sign(thrust[np.isfinite(thrust)])
+    nz = sgn[sgn != 0.0]
+    count = int(np.count_nonzero(nz[1:] != nz[:-1]))
+    return float(60.0 * count / (n * dt))
 
 
 def compute_metrics(result: Result) -> Metrics:
@@ -236,6 +260,8 @@ def compute_metrics(result: Result) -> Metrics:
     else:
         rms = max_err = math.nan
     effort = float(np.sum(np.abs(u)) * dt)
+    # the produced thrust; a result without that trace has no thruster model: u_sat
+    reversals = thrust_reversals(result.traces.get("u_applied", u), dt)
     chattering = float(np.sum(np.abs(np.diff(u))) / (n * dt)) if n > 1 else 0.0
     u_peak = float(np.max(np.abs(u))) if n else math.nan
     w_peak = float(np.max(np.abs(w))) if n else math.nan
@@ -258,6 +284,7 @@ def compute_metrics(result: Result) -> Metrics:
         max_error_after_reach=max_err,
         effort=effort,
         chattering=chattering,
+        reversals=reversals,
         u_peak=u_peak,
         w_peak=w_peak,
         status=status,

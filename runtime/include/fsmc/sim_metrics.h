@@ -35,6 +35,8 @@ typedef struct {
     fsmc_real_t max_error_after_reach; /* m */
     fsmc_real_t effort;                /* N s, sum |u_s| dt */
     fsmc_real_t chattering;            /* N/s, sum_{k>=1} |u_k - u_{k-1}| / (n dt) */
+    fsmc_real_t reversals;             /* 1/min, sign changes of the produced thrust u_a (zeros
+                                          skipped) x 60 / (n dt) */
     fsmc_real_t u_peak;                /* N */
     fsmc_real_t w_peak;                /* m/s */
     int32_t status;                    /* fsmc_metric_status_t */
@@ -52,13 +54,16 @@ typedef struct {
     fsmc_real_t t_reach, t_reach_nominal, t_band;
     fsmc_real_t sum_abs_e, sum_sq_e, sum_t_abs_e, sum_abs_u, sum_du, u_last;
     fsmc_real_t sum_sq_after, max_after, os_max, u_peak, w_peak;
+    int32_t thrust_sign; /* sign of the last non-zero produced thrust, 0 before one */
+    int64_t n_reversals; /* its changes */
 } fsmc_metrics_acc_t;
 
 /* phi [m/s] is the controller's boundary layer (NaN for PID: t_reach never happens). */
 void fsmc_metrics_init(fsmc_metrics_acc_t *acc, fsmc_real_t dt, fsmc_real_t phi,
                        const fsmc_ref_t *ref);
+/* u_a [N] is the produced (logged, applied) thrust of the sample: its reversals. */
 void fsmc_metrics_push(fsmc_metrics_acc_t *acc, fsmc_real_t z, fsmc_real_t z_d, fsmc_real_t w,
-                       fsmc_real_t u_s, fsmc_real_t s, fsmc_real_t s_nom);
+                       fsmc_real_t u_s, fsmc_real_t u_a, fsmc_real_t s, fsmc_real_t s_nom);
 void fsmc_metrics_finish(const fsmc_metrics_acc_t *acc, int32_t diverged,
                          fsmc_sim_metrics_t *out);
 

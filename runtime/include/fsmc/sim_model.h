@@ -25,6 +25,13 @@ typedef enum { FSMC_REF_STEP = 0, FSMC_REF_SMOOTH_STEP = 1, FSMC_REF_SINE = 2 } 
  *   (products left to right); before t_step z_start with zero derivatives.
  * sine(offset, amplitude, period, phase): om = 2 pi / period, a = om t + phase,
  *   z_d = offset + A sin(a), zd_dot = A om cos(a), zd_ddot = (-A) om om sin(a).
+ * Shaping of step (rate_limit [m/s], accel_limit [m/s^2]; 0 or inf: none; a step is shaped when
+ *   either is finite and > 0): D = |z_final - z_start|, sg = +1 if z_final >= z_start else -1,
+ *   vp = min(rate_limit, sqrt(D accel_limit)), ta = vp / accel_limit, tc = (D - vp vp / accel_limit)
+ *   / vp (all 0 when vp = 0); with tp = t - t_step: tp < 0: z_start; tp < ta: accelerate
+ *   (z_start + sg (0.5 a tp tp), sg a tp, sg a); tp < ta + tc: cruise (z_start + sg (0.5 vp ta +
+ *   vp (tp - ta)), sg vp, 0); r = ta + tc + ta - tp > 0: decelerate (z_start + sg (D - 0.5 a r r),
+ *   sg a r, -sg a); then z_start + sg D, 0, 0 (fuzzysmc.reference, the same operations).
  * Units: m, s, rad.
  */
 typedef struct {
@@ -37,6 +44,8 @@ typedef struct {
     fsmc_real_t amplitude; /* m   (sine) */
     fsmc_real_t period;    /* s   (sine, > 0) */
     fsmc_real_t phase;     /* rad (sine) */
+    fsmc_real_t rate_limit;  /* m/s   (step shaping; 0 or inf: none) */
+    fsmc_real_t accel_limit; /* m/s^2 (step shaping; 0 or inf: none) */
 } fsmc_ref_t;
 
 fsmc_status_t fsmc_ref_check(const fsmc_ref_t *ref);

@@ -13,6 +13,9 @@
  *   u_eq  = F(w) + d_hat + m_hat (zd_ddot - sigma lam e_dot)   [N], F = fsmc_model_force
  *   u_sw  = -sigma k sw(s / phi)                                  [N]
  *   u     = u_eq + u_sw                                           [N]    Eq. 12
+ * Offset removal (bias_rate > 0; off, the paper's law, when 0): u_eq gets + b (N) after the model
+ * terms; after an accepted step with |s| < phi, b = clamp(b - sigma (bias_rate dt) s, bias_min,
+ * bias_max) (a conditional integrator inside the boundary layer; b starts at bias_init).
  * Gate of the intercept tuner: CURRENT -> 1 if e*e_dot > 0 else 0 (every step); INITIAL -> the
  * CURRENT value of the first accepted step after init/reset (see fsmc_smc_step), held; ALWAYS -> 1.
  */
@@ -44,6 +47,11 @@ typedef struct {
     const fsmc_fis_t *gain;      /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
     fsmc_real_t d_l_hat;        /* N s/m, model linear damping (>= 0; 0 = none) */
     fsmc_real_t net_weight_hat; /* N, model net weight W - B (positive sinks; 0 = none) */
+    fsmc_real_t bias_rate;      /* N/m, offset removal's integration gain (> 0), 0 = off */
+    fsmc_real_t bias_min;       /* N, lower limit of the bias estimate (offset removal on) */
+    fsmc_real_t bias_max;       /* N, upper limit of the bias estimate */
+    fsmc_real_t bias_init;      /* N, bias estimate at init/reset, in [bias_min, bias_max] */
+    fsmc_real_t dt;             /* s, control period (> 0 when bias_rate > 0) */
 } fsmc_smc_cfg_t;
 
 /* The force the nominal model says the hull needs at heave speed w [N]: c_hat w|w|, then
@@ -60,6 +68,8 @@ typedef struct {
     int32_t started;       /* a finite step has been taken since init/reset */
     int32_t gate_latched;  /* INITIAL gate value (0/1) once started */
     int32_t share_rules;   /* ... and identical antecedents: one rule pass for both tuners */
+    fsmc_real_t bias;      /* N, offset removal's bias estimate b */
+    fsmc_real_t bias_gain; /* N s/m, bias_rate dt, precomputed */
 } fsmc_smc_t;
 
 /* Output of one step: the command and the signals logged by the simulator. */
@@ -78,7 +88,7 @@ typedef struct {
  * Returns FSMC_OK, FSMC_ERR_NULL or FSMC_ERR_CONFIG (obj untouched on error). */
 fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg);
 
-/* Forget the run history (INITIAL gate). */
+/* Forget the run history (INITIAL gate; the bias estimate back to bias_init). */
 void fsmc_smc_reset(fsmc_smc_t *obj);
 
 /*

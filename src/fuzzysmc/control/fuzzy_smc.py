@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.control.base import BoolArray, ErrorConvention
-from fuzzysmc.control.smc import SMC, NominalModel
+from fuzzysmc.control.smc import SMC, NominalModel, OffsetRemoval
 from fuzzysmc.control.surface import Switching
 from fuzzysmc.fuzzy import FuzzySystem
 from fuzzysmc.fuzzy.scalar import ScalarFIS
@@ -68,8 +68,19 @@ class FuzzyTunedSMC(SMC):
         intercept: FuzzySystem | None = None,
         gain: FuzzySystem | None = None,
         gating: Gating = "current",
+        offset: OffsetRemoval | None = None,
+        dt: float = 0.01,
     ) -> None:
-        super().__init__(nominal, lam=lam, k=k, phi=phi, switching=switching, error=error)
+        super().__init__(
+            nominal,
+            lam=lam,
+            k=k,
+            phi=phi,
+            switching=switching,
+            error=error,
+            offset=offset,
+            dt=dt,
+        )
         if gating not in ("current", "initial", "always"):
             raise ValueError(f"gating must be 'current', 'initial' or 'always', not {gating!r}")
         self.slope = slope

@@ -7,6 +7,7 @@ variant (``fuzzysmc.control.fuzzy_smc``) overrides how ``lam``, ``gamma`` and ``
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +20,7 @@ from fuzzysmc.xp import namespace
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["SMC", "NominalModel"]
+__all__ = ["SMC", "NominalModel", "OffsetRemoval"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,6 +60,44 @@ class NominalModel:
         return f
 
 
+@dataclass(frozen=True, slots=True)
+class OffsetRemoval:
+    """Offset removal of the sliding-mode laws: a conditional integrator of ``s`` inside the
+    boundary layer, fed forward as a bias estimate ``b`` (N) added to the equivalent control.
+
+    ``u = u_eq + b + u_sw``; after an accepted step with ``|s| < φ``,
+    ``b <- clamp(b - σ rate dt s, bias_min, bias_max)`` (forward Euler), else ``b`` is kept. Inside
+    the layer the saturated law is linear, so ``b`` converges to the force the nominal model
+    misses (a net weight ``W - B`` off its estimate, a dead-band edge, a steady disturbance) and
+    ``s -> 0``, i.e. ``e -> 0``; outside it (a transit, a saturated thruster) nothing is
+    integrated, and the clamp to the thrusters' own, possibly asymmetric, range keeps ``b`` from
+    winding up against them (``docs/assumptions.md``, "Offset removal").
+
+    Parameters
+    ----------
+    rate
+        Integration gain ``ρ`` (N/m: N/s of bias per m/s of ``s``), > 0.
+    bias_min, bias_max
+        Range of ``b`` (N), e.g. ``-T_up`` and ``T_down``; ``bias_min <= initial <= bias_max``.
+    initial
+        ``b`` at the start of a run (N).
+    """
+
+    rate: float = 1.0  # N/m
+    bias_min: float = -float("inf")  # N
+    bias_max: float = float("inf")  # N
+    initial: float = 0.0  # N
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.rate) and self.rate > 0.0):
+            raise ValueError(f"OffsetRemoval.rate must be finite and > 0, got {self.rate!r}")
+        if not (math.isfinite(self.initial) and self.bias_min <= self.initial <= self.bias_max):
+            raise ValueError(
+                "OffsetRemoval: need bias_min <= initial <= bias_max (finite initial), got "
+                f"{self.bias_min!r} <= {self.initial!r} <= {self.bias_max!r}"
+            )
+
+
 class SMC:
     """Conventional sliding mode controller (constant ``lam``, ``k``; ``gamma = 0``).
 
@@ -76,6 +115,9 @@ class SMC:
         ``"sat"`` (Eq. 6 corrected), ``"sign"`` (Eq. 5) or ``"tanh"``.
     error
         Error convention: ``"z_minus_zd"`` (``e = z - z_d``) or ``"zd_minus_z"``.
+    offset, dt
+        Offset removal (:class:`OffsetRemoval`; ``None``: off, the paper's law) and the control
+        period it integrates over (s).
 
     Examples
     --------
@@ -100,8 +142,10 @@ class SMC:
         phi: float = 0.01,
         switching: Switching = "sat",
         error: ErrorConvention = "z_minus_zd",
+        offset: OffsetRemoval | None = None,
+        dt: float = 0.01,
     ) -> None:
-        for name, value in (("lam", lam), ("k", k), ("phi", phi)):
+        for name, value in (("lam", lam), ("k", k), ("phi", phi), ("dt", dt)):
             if not np.isfinite(value) or value <= 0.0:
                 raise ValueError(f"{name} must be finite and > 0, got {value!r}")
         self.nominal = nominal
@@ -112,11 +156,18 @@ class SMC:
         self.error: ErrorConvention = error
         self.sigma = error_sign(error)
         switch(np.zeros(1), switching)  # validates the switching kind
+        self.offset = offset
+        self.dt = float(dt)
+        self._bias_gain = offset.rate * self.dt if offset is not None else 0.0  # N/(m/s)
+        self._bias: FloatArray = np.zeros(0)
         self._n = 0
 
     def reset(self, n_runs: int, *, floats: bool = False) -> None:
         """Prepare for ``n_runs`` parallel runs (``floats=True``: one run, stepped on floats)."""
         self._n = n_runs
+        if self.offset is not None:
+            b0 = self.offset.initial
+            self._bias = b0 if floats else np.full(n_runs, b0)  # type: ignore[assignment]
 
     # Hooks for the fuzzy-tuned variant -------------------------------------------------------------
     def _slope(self, e: FloatArray, e_dot: FloatArray) -> FloatArray:
@@ -151,11 +202,19 @@ class SMC:
         k = self._gain(s)
         nm = self.nominal
         u_eq = nm.force(w) + nm.disturbance + nm.mass * (ref.zd_ddot - sg * lam * e_dot)
+        off = self.offset
+        if off is not None:
+            u_eq = u_eq + self._bias
         u_sw = -sg * k * switch(s / self.phi, self.switching)
         u = u_eq + u_sw
         xp = namespace(u)
         rejected = bad | xp.not_(xp.isfinite(u))
         self._commit(xp.not_(rejected))
+        if off is not None:  # the conditional integrator: accepted steps inside the layer
+            b = self._bias
+            moved = xp.minimum(xp.maximum(b - sg * self._bias_gain * s, off.bias_min), off.bias_max)
+            inside = xp.not_(rejected) & (abs(s) < self.phi)
+            self._bias = xp.where(inside, moved, b)
         signals = {
             "s": s,
             "s_nom": s_nom,

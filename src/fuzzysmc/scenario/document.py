@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any
@@ -93,7 +94,7 @@ def scenario_to_dict(sc: Scenario) -> dict[str, Any]:
         "plant": without_off(asdict(sc.plant)),
         "actuator": without_off(asdict(sc.actuator)),
         "disturbance": without_off(asdict(sc.disturbance)),
-        "reference": asdict(sc.reference),
+        "reference": without_off(asdict(sc.reference)),
         "controller": controller_to_dict(sc.controller),
         "simulation": asdict(sc.simulation),
     }
@@ -151,6 +152,12 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
     actuator = read_section(r.table("actuator"), Actuator, ACTUATOR_FIELDS)
     disturbance = read_section(r.table("disturbance"), Disturbance, DISTURBANCE_FIELDS)
     reference = read_section(r.table("reference"), Reference, REFERENCE_FIELDS)
+    if reference.kind != "step":
+        for key in ("rate_limit", "accel_limit"):
+            if math.isfinite(getattr(reference, key)):
+                problems.append(
+                    f"reference.{key}: shapes kind = 'step' only (kind is {reference.kind!r})"
+                )
     controller = read_controller(r.table("controller"))
     simulation = read_section(r.table("simulation"), SimulationSpec, SIMULATION_FIELDS)
     sensor = read_optional(r, "sensor", DepthSensor, SENSOR_FIELDS)

@@ -26,7 +26,7 @@ from fuzzysmc.control.base import Controller, ErrorConvention
 from fuzzysmc.control.baselines import CascadedDepthHold, IntegralSMC, SuperTwistingSMC
 from fuzzysmc.control.fuzzy_smc import FuzzyTunedSMC, Gating
 from fuzzysmc.control.pid import PID
-from fuzzysmc.control.smc import SMC, NominalModel
+from fuzzysmc.control.smc import SMC, NominalModel, OffsetRemoval
 from fuzzysmc.control.surface import Switching
 from fuzzysmc.scenario.schema import (
     CASCADED_FIELDS,
@@ -96,6 +96,7 @@ class ControllerSpec:
     super_twisting: SuperTwistingSpec | None = None
     integral_smc: IntegralSMCSpec | None = None
     cascaded: CascadedSpec | None = None
+    offset: OffsetRemoval | None = None  # [controller.offset]: SMC and FSMC only
 
     @property
     def label(self) -> str:
@@ -136,6 +137,7 @@ class Kind:
     has_switching_gain: bool = True  # the Theorem 1 gain check applies (k or the gain tuner)
     checks_damping: bool = True  # its equivalent control uses c_hat (warn if overestimated)
     exportable: bool = False  # export-c writes its configuration
+    takes_offset: bool = False  # [controller.offset] (offset removal) applies
     suite_gains: Gains | None = None
     suite_start: str = ""  # the suite controller the tuner starts from ("": the kind's name)
 
@@ -177,6 +179,19 @@ def _model(spec: ControllerSpec) -> dict[str, object]:
     }
 
 
+def _offset(spec: ControllerSpec) -> dict[str, object]:
+    """The offset removal's C fields (``bias_rate = 0``: off; the dispatcher sets ``dt``)."""
+    off = spec.offset
+    if off is None:
+        return {"bias_rate": 0.0, "bias_min": 0.0, "bias_max": 0.0, "bias_init": 0.0}
+    return {
+        "bias_rate": off.rate,
+        "bias_min": off.bias_min,
+        "bias_max": off.bias_max,
+        "bias_init": off.initial,
+    }
+
+
 def _build_smc(spec: ControllerSpec, dt: float) -> Controller:
     return SMC(
         spec.nominal,
@@ -185,6 +200,8 @@ def _build_smc(spec: ControllerSpec, dt: float) -> Controller:
         phi=spec.phi,
         switching=spec.switching,
         error=spec.error,
+        offset=spec.offset,
+        dt=dt,
     )
 
 
@@ -200,6 +217,8 @@ def _build_fsmc(spec: ControllerSpec, dt: float) -> Controller:
         intercept=build_fis(spec.intercept, "intercept") if spec.intercept else None,
         gain=build_fis(spec.gain, "gain") if spec.gain else None,
         gating=spec.gating,
+        offset=spec.offset,
+        dt=dt,
     )
 
 
@@ -211,6 +230,7 @@ def _c_smc(spec: ControllerSpec) -> dict[str, object]:
         **_model(spec),
         "switching": spec.switching,
         "gating": spec.gating,
+        **_offset(spec),
     }
     for which in TUNERS:
         tuner = getattr(spec, which)
@@ -312,6 +332,7 @@ _RECORDS = (
             ),
         ),
         exportable=True,
+        takes_offset=True,
     ),
     Kind(
         "fsmc",
@@ -330,6 +351,7 @@ _RECORDS = (
         takes_tuners=True,
         suite_start="fsmc_all",
         exportable=True,
+        takes_offset=True,
     ),
     Kind(
         "pid",

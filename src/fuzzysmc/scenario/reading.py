@@ -7,7 +7,7 @@ from dataclasses import replace
 from typing import Any, Literal
 
 from fuzzysmc import limits
-from fuzzysmc.control.smc import NominalModel
+from fuzzysmc.control.smc import NominalModel, OffsetRemoval
 from fuzzysmc.estimators import EstimatorKind
 from fuzzysmc.fuzzy import FuzzyConfigError, membership_from_spec
 from fuzzysmc.fuzzy.io.tuner import tuner_table
@@ -21,6 +21,7 @@ from fuzzysmc.scenario.schema import (
     ESTIMATOR_FIELDS,
     ESTIMATOR_KIND,
     NOMINAL_FIELDS,
+    OFFSET_FIELDS,
     TUNER_FIELDS,
     Reader,
     read_section,
@@ -244,12 +245,34 @@ def _check_tuner(spec: TunerSpec, r: Reader) -> None:
         r.problems.append(f"{r.path}: {exc}")
 
 
+def _read_offset(r: Reader) -> OffsetRemoval | None:
+    """``[controller.offset]``; its range must hold its start."""
+    dflt = OffsetRemoval()
+    before = len(r.problems)
+    r.expect(*OFFSET_FIELDS)
+    values = {key: fld(r, key, getattr(dflt, key)) for key, fld in OFFSET_FIELDS.items()}
+    r.finish()
+    if len(r.problems) > before:
+        return None
+    lo, hi, b0 = values["bias_min"], values["bias_max"], values["initial"]
+    if not lo <= b0 <= hi:
+        r.fail("initial", f"must lie in [bias_min, bias_max] = [{lo!r}, {hi!r}] N, got {b0!r}")
+        return None
+    return OffsetRemoval(**values)
+
+
 def read_controller(r: Reader | None) -> ControllerSpec:
     default = ControllerSpec()
     if r is None:
         return default
     sections = [k for k in KINDS.values() if k.section is not None and k.fields is not None]
-    r.expect(*CONTROLLER_FIELDS, "nominal", *TUNERS, *(k.section for k in sections if k.section))
+    r.expect(
+        *CONTROLLER_FIELDS,
+        "nominal",
+        "offset",
+        *TUNERS,
+        *(k.section for k in sections if k.section),
+    )
     f = CONTROLLER_FIELDS
     kind = f["kind"](r, "kind", default.kind)
     lam = f["lam"](r, "lam", default.lam)
@@ -260,6 +283,14 @@ def read_controller(r: Reader | None) -> ControllerSpec:
     error = f["error"](r, "error", default.error)
     gating = f["gating"](r, "gating", default.gating)
     nominal = read_section(r.table("nominal"), NominalModel, NOMINAL_FIELDS)
+    offset_tab = r.table("offset")
+    offset = None
+    if offset_tab is not None:
+        if not KINDS[kind].takes_offset:
+            takers = " or ".join(repr(k.name) for k in KINDS.values() if k.takes_offset)
+            r.fail("offset", f"offset removal needs kind = {takers} (kind is {kind!r})")
+        else:
+            offset = _read_offset(offset_tab)
     tuners = {w: _read_tuner(r.table(w), w) for w in TUNERS}
     section_specs: dict[str, Any] = {}
     for info in sections:
@@ -298,6 +329,7 @@ def read_controller(r: Reader | None) -> ControllerSpec:
         error=error,
         gating=gating,
         nominal=nominal,
+        offset=offset,
         slope=tuners["slope"],
         intercept=tuners["intercept"],
         gain=tuners["gain"],

@@ -29,6 +29,7 @@ __all__ = [
     "ESTIMATOR_KIND",
     "INTEGRAL_SMC_FIELDS",
     "NOMINAL_FIELDS",
+    "OFFSET_FIELDS",
     "PAYLOAD_DROP_FIELDS",
     "PID_FIELDS",
     "PLANT_FIELDS",
@@ -474,12 +475,28 @@ REFERENCE_FIELDS: dict[str, Field] = {
     "amplitude": _any("m", "sine: amplitude"),
     "period": _pos("s", "sine: period"),
     "phase": _any("rad", "sine: phase"),
+    "rate_limit": _pos(
+        "m/s", "step: largest speed of the shaped reference; inf: no shaping", allow_inf=True
+    ),
+    "accel_limit": _pos(
+        "m/s^2",
+        "step: largest acceleration of the shaped reference; inf: no shaping",
+        allow_inf=True,
+    ),
 }
 SIMULATION_FIELDS: dict[str, Field] = {
     "dt": _num("control period", "s", lo=limits.DT_MIN, hi=limits.DT_MAX),
     "t_final": _pos("s", "duration of the run"),
     "substeps": _int("RK4 integration steps per control period", 1, limits.SUBSTEPS_MAX),
     "backend": _choice("simulation backend; auto: c when built", ("auto", "python", "c")),
+}
+OFFSET_FIELDS: dict[str, Field] = {
+    "rate": _pos(
+        "N/m", "integration gain of the bias estimate (N/s per m/s of s), inside |s| < phi"
+    ),
+    "bias_min": _num("lower limit of the bias estimate", "N", allow_inf=True),
+    "bias_max": _num("upper limit of the bias estimate", "N", allow_inf=True),
+    "initial": _any("N", "bias estimate at the start of a run"),
 }
 NOMINAL_FIELDS: dict[str, Field] = {
     "mass": _pos("kg", "the controller's model of the mass, m_hat"),

@@ -19,6 +19,9 @@ OFF_WHEN = {
     "linear_damping": 0.0,
     "net_weight": 0.0,
     "surface": False,
+    "rate_limit": float("inf"),
+    "accel_limit": float("inf"),
+    "offset": None,
 }
 
 
@@ -59,6 +62,8 @@ def controller_to_dict(c: ControllerSpec) -> dict[str, Any]:
         "gating": c.gating,
         "nominal": without_off(asdict(c.nominal)),
     }
+    if c.offset is not None:
+        ctrl["offset"] = asdict(c.offset)
     for which in TUNERS:
         t = getattr(c, which)
         if t is not None:
