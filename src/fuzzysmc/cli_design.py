@@ -8,11 +8,13 @@ return exit code 2 (no traceback). The output file is written under the single-f
 from __future__ import annotations
 
 import argparse
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from fuzzysmc.design import CONTROLLERS, DesignError, design
+from fuzzysmc.design import CONTROLLERS, DEFAULT_BAND, DesignError, design
+from fuzzysmc.design_rate import DESIGN_ESTIMATORS, Loop, LoopError
 from fuzzysmc.outfile import FORCE_HELP, write_text
 from fuzzysmc.vehicles import VehicleError
 
@@ -33,7 +35,8 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         epilog="examples:\n"
         "  fuzzysmc design bluerov2_heavy --out rov.toml && fuzzysmc run rov.toml --out runs/rov\n"
         "  fuzzysmc design remus100_prestero --step 20 --controller smc\n"
-        "  fuzzysmc design bluerov2_heavy --water sea --out rov_sea.toml\n",
+        "  fuzzysmc design bluerov2_heavy --water sea --out rov_sea.toml\n"
+        "  fuzzysmc design bluerov2_heavy --rate 20 --sensor-rate 10 --delay 0.15 --out rov20.toml\n",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         parents=list(parents),
     )
@@ -53,6 +56,35 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="WATER",
         help="water density: fresh, sea or kg/m^3 (default: the vehicle file's)",
     )
+    loop = p.add_argument_group(
+        "the loop it flies in (any of these: the rate-aware design, docs/vehicles.md)"
+    )
+    loop.add_argument(
+        "--rate", type=float, default=None, metavar="HZ", help="control rate (default 100 Hz)"
+    )
+    loop.add_argument(
+        "--sensor-rate",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="depth sensor rate; must divide --rate (default: the control rate)",
+    )
+    loop.add_argument(
+        "--delay", type=float, default=None, metavar="S", help="transport delay (default 0 s)"
+    )
+    loop.add_argument(
+        "--estimator",
+        default=None,
+        choices=DESIGN_ESTIMATORS,
+        help="heave-rate estimator (default: kalman; none: the true state)",
+    )
+    loop.add_argument(
+        "--band",
+        type=float,
+        default=DEFAULT_BAND,
+        metavar="M",
+        help=f"depth band to hold, checked against the rate (default {DEFAULT_BAND:g} m)",
+    )
     p.add_argument("--out", type=Path, default=None, metavar="FILE", help="scenario TOML to write")
     p.add_argument("--force", action="store_true", help=FORCE_HELP)
     p.set_defaults(func=cmd_design)
@@ -68,14 +100,36 @@ def _water(args: argparse.Namespace) -> str | float | None:
         return str(args.water)
 
 
+def _loop(args: argparse.Namespace) -> Loop | None:
+    """The loop of ``--rate``, ``--sensor-rate``, ``--delay``, ``--estimator`` (None: none given)."""
+    given = (args.rate, args.sensor_rate, args.delay, args.estimator)
+    if all(x is None for x in given):
+        return None
+    return Loop(
+        rate=100.0 if args.rate is None else args.rate,
+        sensor_rate=math.nan if args.sensor_rate is None else args.sensor_rate,
+        delay=0.0 if args.delay is None else args.delay,
+        estimator="kalman" if args.estimator is None else args.estimator,
+    )
+
+
 def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc design``."""
     try:
-        d = design(args.vehicle, step=args.step, controller=args.controller, water=_water(args))
-    except (DesignError, VehicleError) as exc:
+        d = design(
+            args.vehicle,
+            step=args.step,
+            controller=args.controller,
+            water=_water(args),
+            loop=_loop(args),
+            band=args.band,
+        )
+    except (DesignError, LoopError, VehicleError) as exc:
         for line in getattr(exc, "problems", None) or [str(exc)]:
             err.write(f"error: {line}\n")
         return EXIT_USAGE
+    for line in d.warnings:
+        err.write(f"warning: {line}\n")
     if args.out is None:
         out.write(d.text)
         return 0

@@ -330,8 +330,10 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     dt = 1.0 / args.rate
     if abs(sc.simulation.dt - dt) > 1e-9 * dt:
         err.write(
-            f"warning: {sc.name} was designed at {1.0 / sc.simulation.dt:g} Hz, "
-            f"flown at --rate {args.rate:g} Hz\n"
+            f"WARNING: {sc.name} was designed at {1.0 / sc.simulation.dt:g} Hz, "
+            f"flown at --rate {args.rate:g} Hz: its boundary layer (and offset removal) "
+            f"were sized for the other rate; redesign with fuzzysmc design VEHICLE --rate "
+            f"{args.rate:g}\n"
         )
     _check_thruster(sc, vehicle, err)
     stepper = _stepper(args.stepper, sc, dt)

@@ -25,8 +25,32 @@ every number follows from the two limits of Theorem 1 (``fuzzysmc.theorem``):
 * **duration**: ``6/λ`` (the exponential slide reaches 0.25 % of ``Δz``) plus 10 s.
 
 A vehicle with ideal thrusters (the ``paper`` vehicle) has no terminal-speed limit: the paper's
-``λ_max = 0.3 1/s`` is kept. :func:`design` returns the scenario text (with every derivation as a
-comment) and checks that it validates and passes Theorem 1.
+``λ_max = 0.3 1/s`` is kept.
+
+**For the rate it flies** (a :class:`~fuzzysmc.design_rate.Loop`: ``--rate``, ``--sensor-rate``,
+``--delay``, ``--estimator``), the design is instead (docs/vehicles.md):
+
+* **reference shaping**: the step is rate- and acceleration-limited to ``SHAPE_SPEED`` of the
+  terminal speed and ``SHAPE_ACCEL`` of the full-thrust acceleration ``T_down / m``, so ``λ`` no
+  longer depends on the step size;
+* **hitting gain**: the Theorem 1 gain as above plus the wider dead-band edge (outside the layer
+  the bias estimate is frozen, so the switching term alone must cross the dead-band);
+* **boundary layer**: inside the layer the law is linear with loop gain ``g = K_max / (m φ)``; the
+  effective delay ``τ`` keeps it stable with margin when ``g τ <= 1/2``, so ``φ >= 2 K_max τ / m``
+  (``K_max`` the largest hitting gain the law applies), and the estimator's noise stays inside it
+  when ``φ >= 3 σ_w``; ``φ`` is the larger;
+* **slope** ``λ = g / SLOPE_RATIO`` (the sliding motion slower than the layer's loop);
+* **offset removal**: ``rate = m g² / 4`` (the layer's loop with the integrator critically
+  damped), the bias limited to ``[-(T_up - K_max), T_down - K_max]`` (the switching term keeps its
+  authority; no wind-up against the asymmetric thrust);
+* **band check**: the depth band the loop can hold is estimated as ``3 σ_z`` (the depth
+  estimate's noise) plus the quasi-sliding band of the discrete law in depth, ``K T_c / (m λ)``
+  (Gao, Wang and Homaifa, IEEE Trans. Ind. Electron. 42(2), 1995), scaled by the fraction
+  ``min(1, K T_c / (m φ))`` of the layer that one period at full gain crosses (a sign law: 1); a
+  warning says when it exceeds the requested ``band``. An estimate, not a bound.
+
+:func:`design` returns the scenario text (with every derivation as a comment) and checks that it
+validates and passes Theorem 1.
 """
 
 from __future__ import annotations
@@ -34,6 +58,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
 from fuzzysmc.plants.heave import terminal_speed_n
 from fuzzysmc.scenario import Scenario, parse_scenario
 from fuzzysmc.theorem import check_gain
@@ -47,6 +72,12 @@ DISTURBANCE_FRACTION = 0.0125  # noise std over the full thrust
 PAPER_LAM_MAX = 0.3  # 1/s, the paper's largest slope singleton
 PAPER_STEP_THRUST = 400.0  # N, the paper's 10 m step thrust: the full thrust of an ideal thruster
 CONTROLLERS = ("smc", "fsmc_slope", "fsmc_intercept", "fsmc_gain", "fsmc_all")
+SHAPE_SPEED = 0.5  # of the terminal speed: the shaped reference's largest speed
+SHAPE_ACCEL = 0.1  # of the full-thrust acceleration T_down / m: its largest acceleration
+LAYER_MARGIN = 0.5  # g tau <= this: the layer's loop gain times the effective delay
+NOISE_SIGMAS = 3.0  # phi >= this many standard deviations of the heave-rate estimate
+SLOPE_RATIO = 4.0  # lam = g / this
+DEFAULT_BAND = 0.05  # m, the hold band the design is checked against
 
 
 class DesignError(ValueError):
@@ -67,6 +98,8 @@ class Design:
     phi: float  # m/s
     thrust_max: float  # N
     water: str = ""  # the water the net weight was derived for, and the net weight
+    loop: Loop | None = None  # the loop the design is for (None: 100 Hz on the true state)
+    warnings: tuple[str, ...] = ()  # what the loop cannot do (printed by the CLI)
 
 
 def _g(x: float) -> str:
@@ -86,6 +119,8 @@ def design(
     controller: str = "fsmc_all",
     name: str = "",
     water: str | float | None = None,
+    loop: Loop | None = None,
+    band: float = DEFAULT_BAND,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -103,6 +138,12 @@ def design(
         Water density, ``"fresh"``, ``"sea"`` or kg/m³ (:mod:`fuzzysmc.vehicles.water`), written
         as the scenario's ``water_density``; ``None``: the vehicle file's. The scenario text says
         which water the net weight was derived for either way.
+    loop
+        The control rate, sensor rate, delay and estimator to design for
+        (:class:`~fuzzysmc.design_rate.Loop`); ``None``: 100 Hz control on the true state, the
+        design above.
+    band
+        The depth band (m) to hold, checked against the loop's quasi-sliding band.
 
     Raises
     ------
@@ -118,9 +159,13 @@ def design(
         raise DesignError(
             f"--controller: expected one of {', '.join(CONTROLLERS)}, got {controller!r}"
         )
+    if not (math.isfinite(band) and band > 0.0):
+        raise DesignError(f"--band: must be finite and > 0 m, got {band!r}")
     if isinstance(vehicle, Vehicle) and water is not None:
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
+    if loop is not None:
+        return _design_for_loop(v, vehicle, step, controller, name, water, loop, band)
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -195,6 +240,30 @@ def design(
         'error = "z_minus_zd"',
         "",
     ]
+    lines += _tuner_lines(controller, lam_max, e_rng, ed_rng, k, "dz", "lam dz")
+    lines += [
+        "[simulation]",
+        "dt = 0.01  # s",
+        f"t_final = {_g(float(t_final))}  # s, 6/lam + 10 s: the slide reaches 0.25 % of dz",
+        "substeps = 10",
+        "",
+    ]
+    text = "\n".join(lines)
+    sc = parse_scenario(text, source=name)
+    gc = check_gain(sc)
+    if gc.messages():  # a design that fails its own check is a bug of this module
+        raise AssertionError("; ".join(gc.messages()))
+    thrust_max = sc.actuator.thrust_max
+    water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
+    return Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+
+
+def _tuner_lines(
+    controller: str, lam_max: float, e_rng: float, ed_rng: float, k: float, e_why: str, ed_why: str
+) -> list[str]:
+    """The fuzzy tuners' tables of ``controller``: ranges ``e_rng`` (m, derived as ``e_why``) and
+    ``ed_rng`` (m/s, ``ed_why``), slope singletons up to ``lam_max``, gains ``K, 1.5 K, 2 K``."""
+    lines: list[str] = []
     if controller in ("fsmc_slope", "fsmc_all"):
         sl = [lam_max * f / 0.3 for f in (0.1, 0.15, 0.2, 0.25, 0.3)]
         lines += [
@@ -231,11 +300,152 @@ def design(
             f"singletons = {{ S = {_g(k)}, M = {_g(1.5 * k)}, L = {_g(2.0 * k)} }}",
             "",
         ]
+    return lines
+
+
+def _design_for_loop(
+    v: Vehicle,
+    vehicle: str | Vehicle,
+    step: float,
+    controller: str,
+    name: str,
+    water: str | float | None,
+    loop: Loop,
+    band: float,
+) -> Design:
+    """The design for the rate it flies (module docstring, second list)."""
+    ref_name = vehicle if isinstance(vehicle, str) else v.name
+    down, up = v.thrust_limits[1], -v.thrust_limits[0]  # N, full thrust down and up
+    if math.isinf(down) or math.isinf(up):
+        raise DesignError(
+            f"--rate: {v.name} has ideal thrusters; the rate-aware design needs thrust limits"
+        )
+    m = v.mass  # kg, added mass included
+    w_t = terminal_speed_n(down, v.d_l, v.d_q, v.net_weight)
+    v_ref = SHAPE_SPEED * w_t  # m/s
+    a_ref = SHAPE_ACCEL * down / m  # m/s^2
+    sigma = DISTURBANCE_FRACTION * down
+    eta = 0.05  # m/s^2
+    k_req = 3.0 * sigma + m * eta
+    edge = v.thruster.deadband * max(down, up)  # N, the wider dead-band edge
+    k = GAIN_FACTOR * k_req + edge
+    gain_tuned = controller in ("fsmc_gain", "fsmc_all")
+    k_max = 2.0 * k if gain_tuned else k  # N, the largest gain singleton
+    tau = loop.effective_delay
+    sigma_w = estimator_noise(loop)
+    phi_delay = k_max * tau / (LAYER_MARGIN * m)
+    phi_noise = NOISE_SIGMAS * sigma_w
+    phi = max(phi_delay, phi_noise, 0.01)
+    g = k_max / (m * phi)  # 1/s, the layer's loop gain
+    lam = g / SLOPE_RATIO
+    lam_max = 1.5 * lam
+    rho = m * g * g / 4.0  # N/m
+    b_lo, b_hi = -(up - k_max), down - k_max
+    step_frac = min(1.0, k * loop.period / (m * phi))  # of the layer one period's full gain moves
+    sigma_z = depth_noise(loop)
+    band_qs = 3.0 * sigma_z + k * loop.period / (m * lam) * step_frac  # m
+    warnings = []
+    if band_qs > band:
+        warnings.append(
+            f"at {loop.rate:g} Hz the hold band 3 sigma_z + K T_c / (m lam) x min(1, K T_c / "
+            f"(m phi)) = {band_qs:.3g} m is "
+            f"wider than the band {band:g} m: the rate cannot hold it (raise --rate, or accept "
+            "--band)"
+        )
+    if b_lo >= 0.0 or b_hi <= 0.0:
+        warnings.append(
+            f"the largest hitting gain {k_max:.4g} N leaves no thrust for the bias estimate "
+            f"(range [{b_lo:.4g}, {b_hi:.4g}] N)"
+        )
+        b_lo, b_hi = min(b_lo, 0.0), max(b_hi, 0.0)
+    dt = loop.period
+    substeps = max(1, math.ceil(dt / 0.001 - 1e-9))  # RK4 at 1 kHz or finer
+    hold = max(1, round(0.1 / dt)) * dt  # s, the disturbance hold nearest 0.1 s
+    t_ref = _shaped_duration(step, v_ref, a_ref)
+    t_final = math.ceil(t_ref + 6.0 / lam + 30.0)
+    kind = "smc" if controller == "smc" else "fsmc"
+    e_rng, ed_rng = v_ref / lam, v_ref
+    name = name or f"design_{v.name}_{controller}"
+    est = loop.estimator
+    lines = [
+        f"# Starting design of `{controller}` for a {step:g} m step of `{v.name}` at "
+        f"{loop.rate:g} Hz",
+        f"# (fuzzysmc design; sensor {loop.sensor_hz:g} Hz, delay {loop.delay:g} s, estimator "
+        f"{est}; every number below is derived in the comment beside it).",
+        f'vehicle = "{ref_name}"  # plant, thrusters and the nominal model (docs/vehicles.md)',
+        *([f"water_density = {_water_toml(water)}"] if water is not None else []),
+        f"# water: {v.water} -> net weight W - B = {v.net_weight:+.4g} N (positive sinks)",
+        f'name = "{name}"',
+        f'description = "fuzzysmc design {v.name}: {controller}, {step:g} m step at '
+        f'{loop.rate:g} Hz"',
+        "seed = 1",
+        "",
+        "[plant]",
+        "z0 = 0.0  # m, at the surface",
+        "w0 = 0.0  # m/s",
+        "",
+        "[disturbance]",
+        f"sigma = {_g(sigma)}  # N, {DISTURBANCE_FRACTION:g} of the full thrust {_g(down)} N",
+        f"hold = {_g(hold)}  # s, the whole number of control periods nearest 0.1 s",
+        "",
+        "[reference]",
+        'kind = "step"',
+        "z_start = 0.0  # m",
+        f"z_final = {_g(step)}  # m, the step",
+        f"# terminal speed at full thrust down: d_l w + d_q w|w| = {_g(down)} N + (W - B) "
+        f"-> w_inf = {w_t:.4g} m/s",
+        f"rate_limit = {_g(v_ref)}  # m/s, {SHAPE_SPEED:g} w_inf (shaped: lam is not tied to "
+        "the step)",
+        f"accel_limit = {_g(a_ref)}  # m/s^2, {SHAPE_ACCEL:g} of T_down / m = {_g(down)} N / "
+        f"{_g(m)} kg",
+        f"# the shaped step takes {t_ref:.4g} s",
+        "",
+        "[controller]",
+        f'kind = "{kind}"',
+        f"# Theorem 1 with the vehicle's own model: K >= delta + m eta = 3 sigma + {_g(m)} kg "
+        f"* {eta:g} m/s^2 = {k_req:.4g} N",
+        f"k = {_g(k)}  # N, {GAIN_FACTOR:g} x the bound + the dead-band edge {edge:.4g} N "
+        "(outside the layer the bias estimate waits: the switching term alone crosses the band)"
+        + (f"; the gain tuner reaches K_max = 2 K = {_g(k_max)} N" if gain_tuned else ""),
+        f"# effective delay tau = T_c/2 + T_s/2 + delay = {_g(0.5 * dt)} + "
+        f"{_g(tau - 0.5 * dt - loop.delay)} + {_g(loop.delay)} = {tau:.4g} s; heave-rate "
+        f"estimate noise sigma_w = {sigma_w:.4g} m/s ({est})",
+        f"# layer: g tau <= {LAYER_MARGIN:g} -> phi >= K_max tau / ({LAYER_MARGIN:g} m) = "
+        f"{phi_delay:.4g} m/s; noise inside it: phi >= {NOISE_SIGMAS:g} sigma_w = "
+        f"{phi_noise:.4g} m/s",
+        f"phi = {_g(phi)}  # m/s, the larger (>= 0.01); layer loop gain g = K_max / (m phi) = "
+        f"{g:.4g} 1/s",
+        f"lam = {_g(lam)}  # 1/s, g / {SLOPE_RATIO:g}: the sliding motion slower than the layer",
+        f"# hold band: 3 sigma_z (depth estimate {sigma_z:.3g} m) + the quasi-sliding band "
+        f"K T_c / (m lam) x min(1, K T_c / (m phi)) = {band_qs:.4g} m (requested {band:g} m)",
+        'switching = "sat"',
+        'error = "z_minus_zd"',
+        "",
+        "[controller.offset]  # offset removal: integrates s inside the layer, fed forward",
+        f"rate = {_g(rho)}  # N/m, m g^2 / 4: the layer's loop with the integrator critically "
+        "damped",
+        f"bias_min = {_g(b_lo)}  # N, -(T_up - K_max): the switching term keeps its authority",
+        f"bias_max = {_g(b_hi)}  # N, T_down - K_max",
+        "initial = 0.0  # N",
+        "",
+    ]
+    lines += _tuner_lines(controller, lam_max, e_rng, ed_rng, k, "v_ref / lam", "v_ref")
+    if est != "none":
+        lines += [
+            "[sensor]  # the shipped MS5837-class pressure sensor",
+            f"rate = {_g(loop.sensor_hz)}  # Hz",
+            f"noise_std = {_g(loop.noise_std)}  # m",
+            f"quantisation = {_g(loop.quantisation)}  # m",
+            "",
+            "[estimator]",
+            f'kind = "{est}"',
+            "",
+        ]
     lines += [
         "[simulation]",
-        "dt = 0.01  # s",
-        f"t_final = {_g(float(t_final))}  # s, 6/lam + 10 s: the slide reaches 0.25 % of dz",
-        "substeps = 10",
+        f"dt = {_g(dt)}  # s, {loop.rate:g} Hz control",
+        f"t_final = {_g(float(t_final))}  # s, the shaped step + 6/lam + 30 s",
+        f"substeps = {substeps}  # RK4 at 1 kHz or finer",
         "",
     ]
     text = "\n".join(lines)
@@ -243,6 +453,24 @@ def design(
     gc = check_gain(sc)
     if gc.messages():  # a design that fails its own check is a bug of this module
         raise AssertionError("; ".join(gc.messages()))
-    thrust_max = sc.actuator.thrust_max
     water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
-    return Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+    return Design(
+        text,
+        sc,
+        w_t,
+        lam_max,
+        lam,
+        k,
+        gc.k_required,
+        phi,
+        sc.actuator.thrust_max,
+        water_line,
+        loop,
+        tuple(warnings),
+    )
+
+
+def _shaped_duration(step: float, v_ref: float, a_ref: float) -> float:
+    """Duration (s) of the shaped step (trapezoidal speed, :mod:`fuzzysmc.reference`)."""
+    vp = min(v_ref, math.sqrt(step * a_ref))
+    return 2.0 * vp / a_ref + (step - vp * vp / a_ref) / vp

@@ -24,7 +24,9 @@ adds ``Δd_l w_max`` (``Δd_l = |d_l - d_l_hat|``) and puts ``|(W - B) - net_wei
 sliding speed ``λ_max |Δz|`` (how fast the sliding line asks the vehicle to move at the start of a
 step) with the terminal speed ``w∞`` the saturated thrust can hold in that direction
 (``d_l w + d_q w|w| = T(u_max) + (W - B)``, the thrust after the dead-band and map): faster than
-``w∞`` the thrusters saturate and the sliding condition cannot hold.
+``w∞`` the thrusters saturate and the sliding condition cannot hold. A shaped step
+(``reference.rate_limit``, ``accel_limit``) starts on the line: its sliding speed is the
+reference's peak speed plus ``λ_max |z_start - z0|``, and ``w_max`` likewise.
 
 An over-estimated damping (``c_hat > c``) turns the cancellation term into positive feedback ∝ w²: with a
 short K the speed can grow without bound in finite time (``c_hat w² / m`` blows up like ``1/(t* - t)``).
@@ -120,8 +122,10 @@ def check_gain(sc: Scenario) -> GainCheck:
     lam_max = max(c.slope.singleton_values) if c.slope is not None else c.lam
     ref = sc.reference
     w_max = abs(sc.plant.w0) + ref.peak_speed + lam_max * ref.scale
-    if ref.kind == "step":
+    if ref.kind == "step" and not ref.shaped:
         w_max = abs(sc.plant.w0) + lam_max * (abs(ref.z_final - sc.plant.z0))
+    elif ref.shaped:  # the reference's own speed, and sliding from the initial error
+        w_max = abs(sc.plant.w0) + ref.peak_speed + lam_max * abs(ref.z_start - sc.plant.z0)
     a_max = ref.peak_acceleration + lam_max * (w_max + ref.peak_speed)
     dist = sc.disturbance.effective_bound()
     if nm.disturbance != 0.0:
@@ -177,4 +181,7 @@ def _speed_check(sc: Scenario, lam_max: float) -> dict[str, float]:
     thrust = float(act.thrust(np.array([sign * act.thrust_max]))[0])  # dead-band and map
     c_lo = p.damping_bounds[0]
     w_inf = sign * terminal_speed_n(thrust, p.linear_damping, c_lo, p.net_weight)
-    return {"w_sliding": lam_max * abs(dz), "w_terminal": max(w_inf, 0.0)}
+    w_sliding = lam_max * abs(dz)
+    if ref.shaped:  # a shaped step moves at its own peak speed, from the initial error
+        w_sliding = ref.peak_speed + lam_max * abs(ref.z_start - p.z0)
+    return {"w_sliding": w_sliding, "w_terminal": max(w_inf, 0.0)}
