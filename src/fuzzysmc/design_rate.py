@@ -8,9 +8,12 @@ from these (``fuzzysmc.design``; docs/vehicles.md, "Designing for the rate it fl
   (``T_s = 1/sensor_rate``), and the transport ``delay`` adds itself;
 * **estimator noise** ``σ_w``: the steady-state standard deviation of the heave-rate estimate that
   the sensor's noise (and quantisation, ``q²/12``) leaves, per estimator: ``none`` 0 (the true
-  state), ``difference`` ``√2 σ_y / T_s``, ``kalman`` ``√P_11`` of the constant-acceleration
-  filter's steady-state (a posteriori) covariance at the sensor period (:func:`estimator_noise`),
-  and likewise the depth estimate's ``σ_z`` (:func:`depth_noise`).
+  state), ``difference`` ``√2 σ_y / T_s``, ``kalman`` the rate entry of the covariance that the
+  measurement noise drives through the constant-acceleration filter's steady-state gain at the
+  sensor period (its Riccati and then Lyapunov fixed points: what the law sees while it holds a
+  constant depth; the filter's own ``P`` adds its process noise, which a still vehicle does not
+  have) (:func:`estimator_noise`), and likewise the depth estimate's ``σ_z``
+  (:func:`depth_noise`).
 """
 
 from __future__ import annotations
@@ -134,4 +137,16 @@ def _noise(loop: Loop) -> tuple[float, float]:
             post = new
             break
         post = new
-    return float(math.sqrt(post[0, 0])), float(math.sqrt(post[1, 1]))
+    # the part the measurement noise drives (what the law sees while holding a constant depth):
+    # the steady-state filter x <- (I - k h) F x + k y, its covariance from the noise k R k^T
+    prior = f @ post @ f.T + q
+    gain = prior[:, 0] / (prior[0, 0] + r)
+    a = (np.eye(3) - np.outer(gain, [1.0, 0.0, 0.0])) @ f
+    drive = r * np.outer(gain, gain)
+    cov = drive.copy()
+    for _ in range(20000):  # the Lyapunov recursion to its fixed point
+        new = a @ cov @ a.T + drive
+        if np.allclose(new, cov, rtol=1e-12, atol=0.0):
+            break
+        cov = new
+    return float(math.sqrt(cov[0, 0])), float(math.sqrt(cov[1, 1]))

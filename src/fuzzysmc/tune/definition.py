@@ -23,7 +23,7 @@ __all__ = [
 ]
 
 DEFAULT_OBJECTIVE = "mean(iae)"
-DEFAULT_CONSTRAINTS = ("diverged == 0",)
+DEFAULT_CONSTRAINTS = ("diverged == 0", "reversals <= 30")
 DEFAULT_SAMPLES = 16
 DEFAULT_VALIDATION = 64
 
