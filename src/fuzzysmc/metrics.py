@@ -86,7 +86,7 @@ METRIC_TABLE: tuple[MetricInfo, ...] = (
     MetricInfo("max_error_after_reach", "m", "max |e| after reach (m)", "lower"),
     MetricInfo("effort", "N s", "effort (N s)", "lower", _BOTH),
     MetricInfo("chattering", "N/s", "chattering (N/s)", "lower", _BOTH),
-    MetricInfo("reversals", "1/min", "reversals (1/min)", "lower", _BOTH),
+    MetricInfo("reversals", "1/min", "reversals (1/min)", "lower"),
     MetricInfo("u_peak", "N", "u_peak (N)", "lower", _BOTH),
     MetricInfo("w_peak", "m/s", "w_peak (m/s)", "none"),
 )

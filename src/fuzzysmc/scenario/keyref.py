@@ -22,7 +22,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from fuzzysmc.control.smc import NominalModel
+from fuzzysmc.control.smc import NominalModel, OffsetRemoval
 from fuzzysmc.plants.actuator import Actuator
 from fuzzysmc.plants.depth import DepthPlant
 from fuzzysmc.plants.disturbance import Disturbance
@@ -37,6 +37,7 @@ from fuzzysmc.scenario.schema import (
     ESTIMATOR_FIELDS,
     ESTIMATOR_KIND,
     NOMINAL_FIELDS,
+    OFFSET_FIELDS,
     PLANT_FIELDS,
     REFERENCE_FIELDS,
     SENSOR_FIELDS,
@@ -110,6 +111,14 @@ SECTIONS: tuple[Section, ...] = (
     Section("reference", "the depth reference z_d(t)", REFERENCE_FIELDS, Reference()),
     Section("controller", "the control law", CONTROLLER_FIELDS, ControllerSpec()),
     Section("controller.nominal", "the controller's model", NOMINAL_FIELDS, NominalModel()),
+    Section(
+        "controller.offset",
+        "offset removal: a conditional integrator of s inside the boundary layer, fed forward as "
+        "a bias estimate (kind = 'smc' or 'fsmc')",
+        OFFSET_FIELDS,
+        OffsetRemoval(),
+        True,
+    ),
     *(
         Section(f"controller.{w}", _TUNER_DOCS[w], TUNER_FIELDS, _tuner_defaults(w), True)
         for w in ("slope", "intercept", "gain")

@@ -98,7 +98,7 @@ BASELINE = "smc"
 #: this order: the bootstrap seeds of their intervals are keyed by the position, and ``iae`` ranks.
 LEADERBOARD_METRICS: tuple[tuple[str, str], ...] = tuple(
     (m, METRIC_UNITS[m])
-    for m in ("iae", "t_settle", "overshoot_pct", "effort", "chattering", "u_peak")
+    for m in ("iae", "t_settle", "overshoot_pct", "effort", "chattering", "u_peak", "reversals")
 )
 SUITE_FORMAT = "fuzzysmc-suite"
 LEADERBOARD_FORMAT = "fuzzysmc-suite-leaderboard"
