@@ -12,6 +12,7 @@ Usage::
 
     python scripts/hold_acceptance.py              # the table: before (100 Hz design) / after
     python scripts/hold_acceptance.py --controller smc
+    python scripts/hold_acceptance.py --curve      # the thrusters on the vehicle's T200 curve
 """
 
 from __future__ import annotations
@@ -133,9 +134,14 @@ def table(rows: Sequence[tuple[str, list[Case]]]) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--controller", default="fsmc_all")
+    p.add_argument(
+        "--curve", action="store_true", help="fly the vehicle's thruster curve (actuator.curve)"
+    )
     args = p.parse_args(argv)
-    before = at_rate(design("bluerov2_heavy", controller=args.controller).text)
-    after = design("bluerov2_heavy", controller=args.controller, loop=GOAL).scenario
+    extra = '\n[actuator]\ncurve = "vehicle"\n' if args.curve else ""
+    before = at_rate(design("bluerov2_heavy", controller=args.controller).text + extra)
+    text = design("bluerov2_heavy", controller=args.controller, loop=GOAL).text + extra
+    after = parse_scenario(text, source="after")
     rows = [
         (f"100 Hz design ({args.controller})", measure_all(before)),
         (f"--rate 20 --sensor-rate 10 --delay 0.15 ({args.controller})", measure_all(after)),
