@@ -227,6 +227,8 @@ static const fsmc_ref_t demo_ref = {{
     {c_real(ref.amplitude)}, /* m */
     {c_real(ref.period)}, /* s */
     {c_real(ref.phase)}, /* rad */
+    {c_real(ref.rate_limit)}, /* m/s, step shaping (inf: none) */
+    {c_real(ref.accel_limit)}, /* m/s^2 */
 }};
 static const fsmc_real_t demo_z0 = {c_real(p.z0)};                   /* m */
 static const fsmc_real_t demo_w0 = {c_real(p.w0)};                   /* m/s */

@@ -201,6 +201,14 @@ def _smc_cfg_c(name: str, cfg: dict[str, Any], sc: Scenario) -> str:
         lines.append(f"    .d_l_hat = {c_real(cfg['d_l_hat'])}, /* N s/m, model linear damping */")
     if cfg.get("net_weight_hat", 0.0) != 0.0:
         lines.append(f"    .net_weight_hat = {c_real(cfg['net_weight_hat'])}, /* N, model W - B */")
+    if cfg.get("bias_rate", 0.0) != 0.0:  # offset removal (0: off, omitted)
+        lines += [
+            f"    .bias_rate = {c_real(cfg['bias_rate'])}, /* N/m, offset removal's gain */",
+            f"    .bias_min = {c_real(cfg['bias_min'])}, /* N, bias estimate's range */",
+            f"    .bias_max = {c_real(cfg['bias_max'])},",
+            f"    .bias_init = {c_real(cfg['bias_init'])}, /* N, its start */",
+            f"    .dt = {c_real(sc.simulation.dt)}, /* s, control period it integrates over */",
+        ]
     for which in TUNERS:
         if cfg.get(which) is not None:
             lines.append(f"    .{which} = &{name}_{which},")
