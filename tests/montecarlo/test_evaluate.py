@@ -10,6 +10,7 @@ import pyarrow as pa
 import pytest
 
 import fuzzysmc
+from fuzzysmc.metrics import METRIC_TABLE
 from fuzzysmc.montecarlo import evaluate_chunk, make_study, replay_toml
 from fuzzysmc.montecarlo.evaluate import FLOAT_METRICS, classify_failure, table_schema
 from fuzzysmc.montecarlo.spec import FailureSpec, Range, VarySpec
@@ -90,7 +91,7 @@ def test_failure_classes(small_scenario: fuzzysmc.Scenario) -> None:
 
 
 def test_classify_failure_order() -> None:
-    base = fuzzysmc.Metrics(*([1.0] * 14), status="ok")  # type: ignore[arg-type]
+    base = fuzzysmc.Metrics(*([1.0] * len(METRIC_TABLE)), status="ok")  # type: ignore[arg-type]
     f = FailureSpec(0.5)
     assert classify_failure(base, 0.9, f) == "saturated"
     assert classify_failure(base, 0.1, f) == "none"
