@@ -28,6 +28,7 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
     case FSMC_CTRL_SMC: {
         fsmc_smc_cfg_t g = cfg->smc;
         g.phi = cfg->phi;
+        g.dt = dt;
         *phi = cfg->phi;
         st = fsmc_smc_init(&c->smc, &g);
         break;

@@ -258,7 +258,10 @@ def _cfg_c(name: str, cfg: dict[str, Any], sc: Scenario) -> str:
         doc = "PID baseline: e = z_d - z, conditional-integration anti-windup (fsmc/pid.h)"
         return cfg_initializer("fsmc_pid_cfg_t", f"{name}_pid_cfg", fields, name, doc)
     doc = f"{sc.controller.label}: sliding mode controller of Eq. (12) (fsmc/smc.h)"
-    return cfg_initializer("fsmc_smc_cfg_t", f"{name}_smc_cfg", cfg, name, doc)
+    fields = dict(cfg)
+    if float(cfg.get("bias_rate", 0.0)) != 0.0:  # offset removal integrates over the period
+        fields["dt"] = sc.simulation.dt
+    return cfg_initializer("fsmc_smc_cfg_t", f"{name}_smc_cfg", fields, name, doc)
 
 
 def config_c(sc: Scenario, name: str, cfg: dict[str, Any], tuners: Sequence[str]) -> str:

@@ -21,6 +21,9 @@ OFF_WHEN = {
     "linear_damping": 0.0,
     "net_weight": 0.0,
     "surface": False,
+    "rate_limit": float("inf"),
+    "accel_limit": float("inf"),
+    "offset": None,
     "curve": "none",
     "thrusters": 1,
     "supply_voltage": math.nan,
@@ -73,6 +76,8 @@ def controller_to_dict(c: ControllerSpec) -> dict[str, Any]:
         "gating": c.gating,
         "nominal": without_off(asdict(c.nominal)),
     }
+    if c.offset is not None:
+        ctrl["offset"] = asdict(c.offset)
     for which in TUNERS:
         t = getattr(c, which)
         if t is not None:
