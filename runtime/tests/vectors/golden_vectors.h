@@ -474,6 +474,10 @@ static const fsmc_smc_cfg_t gv_c0_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = 0, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = 0, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = 0, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -494,6 +498,10 @@ static const fsmc_smc_cfg_t gv_c1_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = 0, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = 0, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = 0, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -514,6 +522,10 @@ static const fsmc_smc_cfg_t gv_c2_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = 0, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = 0, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = 0, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -534,6 +546,10 @@ static const fsmc_smc_cfg_t gv_c3_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = 0, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = 0, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = 0, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -660,6 +676,10 @@ static const fsmc_smc_cfg_t gv_c4_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c4_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c4_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c4_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -786,6 +806,10 @@ static const fsmc_smc_cfg_t gv_c5_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c5_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c5_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c5_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -912,6 +936,10 @@ static const fsmc_smc_cfg_t gv_c6_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_INITIAL, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c6_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c6_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c6_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1038,6 +1066,10 @@ static const fsmc_smc_cfg_t gv_c7_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_INITIAL, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c7_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c7_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c7_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1164,6 +1196,10 @@ static const fsmc_smc_cfg_t gv_c8_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_ALWAYS, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c8_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c8_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c8_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1290,6 +1326,10 @@ static const fsmc_smc_cfg_t gv_c9_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_ALWAYS, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c9_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c9_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c9_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1416,6 +1456,10 @@ static const fsmc_smc_cfg_t gv_c10_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c10_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c10_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c10_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1542,6 +1586,10 @@ static const fsmc_smc_cfg_t gv_c11_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_CURRENT, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c11_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c11_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c11_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1668,6 +1716,10 @@ static const fsmc_smc_cfg_t gv_c12_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_INITIAL, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c12_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c12_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c12_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1794,6 +1846,10 @@ static const fsmc_smc_cfg_t gv_c13_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_INITIAL, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c13_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c13_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c13_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -1920,6 +1976,10 @@ static const fsmc_smc_cfg_t gv_c14_smc_cfg = {
     },
     .switching = FSMC_SW_SAT, /* fsmc_switch_t */
     .gating = FSMC_GATE_ALWAYS, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c14_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c14_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c14_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */
@@ -2046,6 +2106,10 @@ static const fsmc_smc_cfg_t gv_c15_smc_cfg = {
     },
     .switching = FSMC_SW_TANH, /* fsmc_switch_t */
     .gating = FSMC_GATE_ALWAYS, /* fsmc_gate_t, intercept tuner only */
+    .bias_rate = FSMC_R(0.0), /* N/m, offset removal's integration gain (> 0), 0 = off */
+    .bias_min = FSMC_R(0.0), /* N, lower limit of the bias estimate (offset removal on) */
+    .bias_max = FSMC_R(0.0), /* N, upper limit of the bias estimate */
+    .bias_init = FSMC_R(0.0), /* N, bias estimate at init/reset, in [bias_min, bias_max] */
     .slope = &gv_c15_slope, /* 2 inputs (e, e_dot) -> lam [1/s], or NULL (lam = cfg.lam) */
     .intercept = &gv_c15_intercept, /* 2 inputs (e, e_dot) -> gamma [m/s], or NULL (gamma = 0) */
     .gain = &gv_c15_gain, /* 1 input (s) -> k [N], or NULL (k = cfg.k) */

@@ -325,7 +325,5 @@ def _quiet_shutdown(interrupted: bool, quiet: _QuietLogs) -> Iterator[None]:
         yield
         return
     quiet.on()
-    try:
+    with contextlib.suppress(KeyboardInterrupt):  # a second Ctrl-C while closing: no matter
         yield
-    except KeyboardInterrupt:  # a second Ctrl-C while closing: the workers die with us anyway
-        pass
