@@ -69,6 +69,9 @@ nav:
       - Export the controller to C: howto/export.md
       - Fly the MAVLink simulator: howto/mavlink-sim.md
       - Fly it over MAVLink (ArduSub): mavlink.md
+      - The ArduSub SITL lane: sitl/README.md
+      - 'SITL lane: default home': sitl/lane.md
+      - 'SITL lane: home at sea level': sitl/home0/lane.md
       - Benchmarks: benchmarks.md
   - Reference:
       - Command line (generated): reference/cli.md

@@ -74,7 +74,7 @@ def run(quick: bool) -> Table:
                 [
                     C_DIR / "step_cost.c",
                     tmp / "exp" / "bench_config.c",
-                    *runtime_sources("fis", "smc", "pid"),
+                    *runtime_sources("fis", "nominal", "smc", "pid"),
                 ],
                 tmp / f"step_cost_{real}",
                 defines=defines,
@@ -115,7 +115,7 @@ def run(quick: bool) -> Table:
             for opt in ("-O2", "-Os"):
                 flags = ["-std=c99", opt, "-ffp-contract=off", "-fstack-usage"]
                 total = 0
-                for src in runtime_sources("fis", "smc"):
+                for src in runtime_sources("fis", "nominal", "smc"):
                     obj = compile_c(
                         [src],
                         tmp / f"{src.stem}_{real}{opt}.o",

@@ -61,7 +61,7 @@ from dataclasses import dataclass
 from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
 from fuzzysmc.plants.heave import terminal_speed_n
 from fuzzysmc.scenario import Scenario, parse_scenario
-from fuzzysmc.theorem import check_gain
+from fuzzysmc.theorem import GainCheck, check_gain
 from fuzzysmc.vehicles import Vehicle, load_vehicle
 
 __all__ = ["CONTROLLERS", "PAPER_STEP_THRUST", "Design", "DesignError", "design"]
@@ -249,13 +249,19 @@ def design(
         "",
     ]
     text = "\n".join(lines)
+    sc, gc = _checked(text, name)
+    thrust_max = sc.actuator.thrust_max
+    water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
+    return Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+
+
+def _checked(text: str, name: str) -> tuple[Scenario, GainCheck]:
+    """The design's scenario parsed and its Theorem 1 check, which it must pass."""
     sc = parse_scenario(text, source=name)
     gc = check_gain(sc)
     if gc.messages():  # a design that fails its own check is a bug of this module
         raise AssertionError("; ".join(gc.messages()))
-    thrust_max = sc.actuator.thrust_max
-    water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
-    return Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+    return sc, gc
 
 
 def _tuner_lines(
@@ -449,10 +455,7 @@ def _design_for_loop(
         "",
     ]
     text = "\n".join(lines)
-    sc = parse_scenario(text, source=name)
-    gc = check_gain(sc)
-    if gc.messages():  # a design that fails its own check is a bug of this module
-        raise AssertionError("; ".join(gc.messages()))
+    sc, gc = _checked(text, name)
     water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
     return Design(
         text,

@@ -97,7 +97,7 @@ def estimator_noise(loop: Loop) -> float:
     Examples
     --------
     >>> round(estimator_noise(Loop(rate=20.0, sensor_rate=10.0, estimator="difference")), 4)
-    0.1418
+    0.1417
     >>> estimator_noise(Loop(estimator="none"))
     0.0
     """

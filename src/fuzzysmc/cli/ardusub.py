@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.cli.mavlink import vehicle_named
 from fuzzysmc.cli.options import add_force, formatter
 from fuzzysmc.errors import CommandError
 from fuzzysmc.outfile import claim
@@ -101,17 +102,6 @@ def _check(args: argparse.Namespace) -> None:
         raise CommandError(f"--wait: must be finite and > 0 s, got {args.wait}")
 
 
-def _vehicle(name: str) -> Any:
-    from fuzzysmc.vehicles import VehicleError, load_vehicle
-
-    try:
-        return load_vehicle(name)
-    except VehicleError as exc:
-        raise CommandError(*[f"{name}: {p}" for p in exc.problems]) from None
-    except (OSError, ValueError) as exc:
-        raise CommandError(f"vehicle {name!r}: {exc}") from None
-
-
 def _start(args: argparse.Namespace, vehicle: Any, mode: str) -> Any:
     """An open session: streams requested, depth zeroed, armed (``--arm``) in ``mode``."""
     from fuzzysmc.mavlink.session import ArduSubSession, SessionError, StreamRates
@@ -145,7 +135,7 @@ def cmd_mavlink_outer(args: argparse.Namespace, out: TextIO, err: TextIO) -> int
         if path is not None:
             claim(path, force=args.force, inputs=[args.scenario], option=option)
     sc = fuzzysmc.load_scenario(args.scenario)
-    s = _start(args, _vehicle(args.vehicle), "ALT_HOLD")
+    s = _start(args, vehicle_named(args.vehicle), "ALT_HOLD")
     try:
         res = fly_outer(s, sc.reference, args.duration, args.rate, None, args.max_depth, args.log)
     except SessionError as exc:
@@ -176,7 +166,7 @@ def cmd_mavlink_excite(args: argparse.Namespace, out: TextIO, err: TextIO) -> in
     from fuzzysmc.mavlink.session import SessionError
 
     _check(args)
-    vehicle = _vehicle(args.vehicle)
+    vehicle = vehicle_named(args.vehicle)
     for option, path in (("--log", args.log), ("--tlog", args.tlog)):
         if path is not None:
             claim(path, force=args.force, inputs=[args.vehicle], option=option)

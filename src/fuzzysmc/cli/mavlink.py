@@ -19,7 +19,7 @@ from fuzzysmc.cli.options import add_force, add_set, formatter, overrides
 from fuzzysmc.errors import CommandError
 from fuzzysmc.outfile import claim
 
-__all__ = ["cmd_mavlink", "cmd_mavlink_sim", "register"]
+__all__ = ["cmd_mavlink", "cmd_mavlink_sim", "register", "vehicle_named"]
 
 _STEPPER_TEXT = {"c": "C runtime", "python": "Python reference"}
 
@@ -310,7 +310,8 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     p.set_defaults(func=cmd_mavlink_sim)  # fmt: skip
 
 
-def _vehicle(name: str) -> Any:
+def vehicle_named(name: str) -> Any:
+    """The vehicle ``name`` (shipped or a file); its problems as a :class:`CommandError` (exit 2)."""
     from fuzzysmc.vehicles import VehicleError, load_vehicle
 
     try:
@@ -410,7 +411,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             inputs = [args.scenario, *([args.vehicle] if args.vehicle else [])]
             claim(path, force=args.force, inputs=inputs, option=option)
     sc = fuzzysmc.load_scenario(args.scenario, overrides=overrides(args.overrides) or None)
-    vehicle = _vehicle(args.vehicle)
+    vehicle = vehicle_named(args.vehicle)
     dt = 1.0 / args.rate
     if abs(sc.simulation.dt - dt) > 1e-9 * dt:
         err.write(
@@ -513,7 +514,7 @@ def cmd_mavlink_sim(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from fuzzysmc.mavlink import AutopilotOptions, SimOptions, parse_fault, run_sim
     from fuzzysmc.mavlink.sim_autopilot import DEFAULT_PARAMS
 
-    vehicle = _vehicle(args.vehicle)
+    vehicle = vehicle_named(args.vehicle)
     if args.log is not None:
         claim(args.log, force=args.force, inputs=[args.vehicle], option="--log")
     try:
