@@ -260,6 +260,12 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
     out: Path = a.out
     out.mkdir(parents=True, exist_ok=True)
     vehicle = load_vehicle(a.vehicle)
+    # a vehicle with a measured curve (ardusub_sitl's: SITL's own thrusters) is flown through its
+    # exact inverse: SITL's dead zone edges are its code's, not uncertain as a real ESC's
+    # requests rest on the dead zone's side of the holding thrust (--rest: down, SITL's vehicle
+    # is buoyant), so that noise around the small holding thrust does not swing the PWM across it
+    a.map = {"voltage": None if vehicle.curve == "linear" else vehicle.battery_voltage,
+             "blend": 0.0, "rest": a.rest}  # fmt: skip
     facts: dict[str, Any] = {
         "sitl": os.path.relpath(a.sitl, REPO), "speedup": a.speedup, "home_alt_m": a.home_alt,
     }  # fmt: skip
@@ -292,20 +298,23 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         noise = max(float(facts["surface_depth_noise_m"]), 0.005)
         sc = fuzzysmc.load_scenario(design, overrides={
             "simulation.dt": 1.0 / a.rate, "estimator.kind": a.estimator,
-            "estimator.noise_std": noise,
+            "estimator.noise_std": noise, **a.set,
         })  # fmt: skip
+        if a.set:
+            facts["flown_overrides"] = a.set
         dt = 1.0 / a.rate
         policy = ControllerThrust(CStepper.from_scenario(sc, dt), RateEstimator(sc, dt), vehicle,
-                                  sc.reference)  # fmt: skip
+                                  sc.reference, **a.map)  # fmt: skip
         # built first: SITL runs on while it is built, and ArduSub disarms after 3 s without input
         s.arm(wait=30.0)  # ArduSub may have disarmed while identify ran
         s.set_mode("MANUAL")
 
         # 4. fly the step with the designed controller
         _say(s, f"flying {sc.name} on the {a.step:g} m step for {a.duration:g} s")
-        ours = fly_manual(s, policy, a.duration, a.rate, a.abort_depth, out / "fsmc.csv")
+        ours = fly_manual(s, policy, a.duration, a.rate, a.abort_depth, out / "fsmc.csv",
+                          **a.map)  # fmt: skip
         _say(s, f"flight ended: {ours.reason} after {len(ours.log.rows)} periods")
-        fly_manual(s, _Surface(up), a.surface_time, a.rate)
+        fly_manual(s, _Surface(up), a.surface_time, a.rate, **a.map)
 
         # 5. ArduSub's ALT_HOLD on the same step
         s.arm(wait=30.0)
@@ -341,12 +350,12 @@ def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: 
                                 bit=a.excite_bit, seed=a.seed)  # fmt: skip
     s.record(out / "excite.tlog")
     ex = fly_manual(s, ClosedLoopThrust(plan), plan.duration, a.rate, a.abort_depth,
-                    out / "excite.csv")  # fmt: skip
+                    out / "excite.csv", **a.map)  # fmt: skip
     s.record(None)
     facts["excite_end"] = ex.reason
     facts["excite_depth_range_m"] = [round(min(ex.log.column("depth")), 3),
                                      round(max(ex.log.column("depth")), 3)]  # fmt: skip
-    fly_manual(s, _Surface(up), a.surface_time, a.rate)
+    fly_manual(s, _Surface(up), a.surface_time, a.rate, **a.map)
 
     # 2. identify, 3. design at the rate it flies
     ident = out / "identified.toml"
@@ -403,7 +412,8 @@ def main(argv: list[str] | None = None) -> int:
                    help="default parameter file (default: sub-6dof.parm beside the binary)")  # fmt: skip
     p.add_argument("--home-alt", type=float, default=584.0, help="home altitude (m, SITL's 584)")
     p.add_argument("--speedup", type=float, default=10.0, help="SITL --speedup (default: 10)")
-    p.add_argument("--vehicle", default="bluerov2_heavy", help="the vehicle file (the prior)")
+    p.add_argument("--vehicle", default="ardusub_sitl",
+                   help="the vehicle file (the prior; default: SITL's simulated thrusters)")  # fmt: skip
     p.add_argument("--step", type=float, default=5.0, help="step depth (m)")
     p.add_argument("--duration", type=float, default=90.0, help="each step flight (s)")
     p.add_argument("--rate", type=float, default=20.0, help="control and stream rate (Hz)")
@@ -424,7 +434,24 @@ def main(argv: list[str] | None = None) -> int:
                    "pressure depth has about 8 cm of noise; 0: raw)")  # fmt: skip
     p.add_argument("--design", type=Path, default=None,
                    help="fly this scenario instead of excite -> identify -> design")  # fmt: skip
+    p.add_argument("--rest", type=int, default=1, choices=(-1, 0, 1),
+                   help="side of the thrusters' dead zone a small request rests on (+1 down: "
+                   "SITL's vehicle is buoyant; 0: the exact inverse)")  # fmt: skip
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a key of the flown scenario (repeatable; e.g. "
+                   "controller.phi=0.05)")  # fmt: skip
     a = p.parse_args(argv)
+    sets: dict[str, Any] = {}
+    for item in a.set:
+        key, eq, text = item.partition("=")
+        if not eq or not key:
+            print(f"error: --set: expected KEY=VALUE, got {item!r}", file=sys.stderr)
+            return 2
+        try:
+            sets[key] = json.loads(text)
+        except ValueError:
+            sets[key] = text
+    a.set = sets
     a.sitl = a.sitl if a.sitl is not None else default_sitl()
     a.parm = a.parm if a.parm is not None else a.sitl.parent / "sub-6dof.parm"
     for what, path in (("--sitl", a.sitl), ("--parm", a.parm)):

@@ -37,6 +37,7 @@ from fuzzysmc.mavlink.mapping import Z_NEUTRAL, thrust_to_z
 from fuzzysmc.mavlink.records import write_text_atomic
 from fuzzysmc.mavlink.session import ARDUSUB_MODE_NUMBERS, ArduSubSession
 from fuzzysmc.mavlink.stepper import ControllerStepper, RateEstimator, decide
+from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.reference import Reference
 from fuzzysmc.vehicles import Vehicle
 
@@ -71,9 +72,18 @@ class ThrustPolicy(Protocol):
         ...
 
 
-def z_for_gain(vehicle: Vehicle, thrust: float, gain: float) -> tuple[int, float]:
+def z_for_gain(
+    vehicle: Vehicle,
+    thrust: float,
+    gain: float,
+    voltage: float | None = None,
+    blend: float = CURVE_BLEND,
+    rest: int = 0,
+) -> tuple[int, float]:
     """``(z, thrust)``: the ``MANUAL_CONTROL.z`` of a thrust request (N) under pilot gain ``gain``
-    and the thrust (N) that ``z`` produces (see the module docstring).
+    and the thrust (N) that ``z`` produces (see the module docstring); with ``voltage`` (V) through
+    the inverse of the vehicle's measured curve (``blend``: N per thruster; ``rest``: the side of
+    its dead zone a request rests on; :func:`~fuzzysmc.mavlink.mapping.allocate`).
 
     Raises ``ValueError`` for a gain outside ``(0, 1]``.
 
@@ -82,7 +92,7 @@ def z_for_gain(vehicle: Vehicle, thrust: float, gain: float) -> tuple[int, float
     >>> z_for_gain(v, 50.0, 1.0)[0], z_for_gain(v, 50.0, 0.5)[0], z_for_gain(v, 500.0, 0.5)[0]
     (379, 257, 0)
     """
-    cmd = thrust_to_z(vehicle, thrust, gain)
+    cmd = thrust_to_z(vehicle, thrust, gain, voltage, blend, rest)
     return cmd.z, cmd.thrust
 
 
@@ -135,13 +145,17 @@ class ControllerThrust:
     vehicle: Vehicle
     reference: Reference
     gain: float = 1.0  # the pilot gain (fly_manual keeps it current)
+    voltage: float | None = None  # V: allocate through the vehicle's measured curve
+    blend: float = CURVE_BLEND  # N per thruster: the curve's inverse's ramp through its dead-band
+    rest: int = 0  # the side of the curve's dead zone a request rests on (+1 down, -1 up, 0 off)
     _u_prev: float = 0.0
 
     def thrust(self, t: float, depth: float, fresh: bool) -> float:
         ref = self.reference.sample(t)
         r = (float(ref.z_d[0]), float(ref.zd_dot[0]), float(ref.zd_ddot[0]))
         d = decide(self.stepper, self.estimator, self.vehicle, t, r, depth, math.nan, fresh,
-                   self._u_prev, False, self.gain)  # fmt: skip
+                   self._u_prev, False, self.gain, self.voltage, self.blend,
+                   self.rest)  # fmt: skip
         self._u_prev = d.commanded
         return d.request if d.status == "ok" else 0.0
 
@@ -201,8 +215,12 @@ def fly_manual(
     rate: float = 20.0,
     max_depth: float = math.inf,
     log: Path | None = None,
+    voltage: float | None = None,
+    blend: float = CURVE_BLEND,
+    rest: int = 0,
 ) -> FlightOutcome:
-    """Fly ``policy`` for ``duration`` s of autopilot time at ``rate`` Hz (module docstring).
+    """Fly ``policy`` for ``duration`` s of autopilot time at ``rate`` Hz (module docstring);
+    ``voltage``, ``blend`` and ``rest``: the thrust map (:func:`z_for_gain`).
 
     The vehicle must be armed in MANUAL already (:meth:`ArduSubSession.arm`,
     :meth:`~ArduSubSession.set_mode`); neutral is sent when the flight ends for any reason.
@@ -238,7 +256,7 @@ def fly_manual(
             if isinstance(policy, ControllerThrust):
                 policy.gain = gain
             request = policy.thrust(t, session.depth, fresh)
-            z, thrust = z_for_gain(v, request, gain)
+            z, thrust = z_for_gain(v, request, gain, voltage, blend, rest)
             session.manual_control(z)
             if thrust != 0.0 and math.isnan(out.t_first_thrust):
                 out.t_first_thrust = t

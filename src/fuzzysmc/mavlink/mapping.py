@@ -120,18 +120,34 @@ def z_to_thrust(
 
 
 def allocate(
-    vehicle: Vehicle, thrust: float, voltage: float | None = None, blend: float = CURVE_BLEND
+    vehicle: Vehicle,
+    thrust: float,
+    voltage: float | None = None,
+    blend: float = CURVE_BLEND,
+    rest: int = 0,
 ) -> float:
     """The normalised command ``c`` in ``[-1, 1]`` of a finite thrust request (N): ``u / D`` down,
     ``u / U`` up, after saturation to the vehicle's limits (the module docstring); with
     ``voltage`` (V), the inverse of the vehicle's measured curve (``blend``: N per thruster).
+
+    ``rest`` (``+1`` down, ``-1`` up, ``0`` off; with a curve only) is the side of the curve's
+    zero-thrust band where a request rests that the other side cannot produce: a request towards
+    the other side smaller than that side's smallest thrust gives the rest side's edge (no thrust
+    either way) instead of the other edge, so that noise around a small holding thrust does not
+    swing the motor outputs across the band (``docs/assumptions.md``, "Resting at the dead zone's
+    edge").
 
     Raises ``ValueError`` for a vehicle with ideal (unlimited) thrusters: they have no scale.
     """
     curve = _curve(vehicle, voltage)
     if curve is not None and voltage is not None:
         n = vehicle.n_thrusters
-        return float(curve.command(float(thrust) / n, voltage, blend)) + 0.0
+        f = float(thrust) / n
+        if rest != 0 and f * rest < 0.0:
+            c_lo, c_hi, t_lo, t_hi = curve.dead_zone(voltage)
+            if (f > t_lo) if rest > 0 else (f < t_hi):
+                return c_hi if rest > 0 else c_lo
+        return float(curve.command(f, voltage, blend)) + 0.0
     lo, hi = vehicle.thrust_limits
     if math.isinf(hi) or math.isinf(lo):
         raise ValueError(f"vehicle {vehicle.name!r}: ideal thrusters have no MANUAL_CONTROL scale")
@@ -140,7 +156,12 @@ def allocate(
 
 
 def thrust_to_z(
-    vehicle: Vehicle, thrust: float, gain: float = 1.0, voltage: float | None = None
+    vehicle: Vehicle,
+    thrust: float,
+    gain: float = 1.0,
+    voltage: float | None = None,
+    blend: float = CURVE_BLEND,
+    rest: int = 0,
 ) -> ZCommand:
     """The ``MANUAL_CONTROL.z`` of a total vertical ``thrust`` request (N, positive down).
 
@@ -150,7 +171,9 @@ def thrust_to_z(
     The request is saturated to the vehicle's limits (``Vehicle.thrust_limits``), allocated
     linearly, ``c = u / D`` down and ``u / U`` up (the module docstring), and rounded to the
     nearest integer ``z = 500 - 500 c``; a non-finite request gives neutral. The returned thrust
-    is :func:`z_to_thrust` of that ``z`` (0 inside the dead-band).
+    is :func:`z_to_thrust` of that ``z`` (0 inside the dead-band). With ``voltage`` (V) the
+    vehicle's measured curve is inverted instead (:func:`allocate`, ``blend``: N per thruster;
+    ``rest``: the side of its dead zone a request rests on).
 
     Examples
     --------
@@ -176,7 +199,7 @@ def thrust_to_z(
     else:
         lo, hi = z_to_thrust(vehicle, Z_MAX, g, voltage), z_to_thrust(vehicle, Z_MIN, g, voltage)
     saturated = thrust > hi or thrust < lo
-    c = min(max(allocate(vehicle, thrust, voltage) / g, -1.0), 1.0)
+    c = min(max(allocate(vehicle, thrust, voltage, blend, rest) / g, -1.0), 1.0)
     z = int(round(Z_NEUTRAL - Z_SPAN * c))
     z = min(max(z, Z_MIN), Z_MAX)
     return ZCommand(z, z_to_thrust(vehicle, z, g, voltage), saturated)

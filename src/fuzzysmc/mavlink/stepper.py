@@ -24,9 +24,10 @@ from fuzzysmc.build import build_controller, build_estimator
 from fuzzysmc.control import Controller
 from fuzzysmc.cstructs import controller_config, estimator_config
 from fuzzysmc.estimators import Estimator
-from fuzzysmc.mavlink.mapping import Z_NEUTRAL, thrust_to_z
+from fuzzysmc.mavlink.mapping import Z_MAX, Z_MIN, Z_NEUTRAL, thrust_to_z, z_to_thrust
 from fuzzysmc.native import ControllerState, EstimatorState, load_library
 from fuzzysmc.plan import run_spec
+from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.reference import RefSample
 from fuzzysmc.scenario import EstimatorSpec, Scenario
 from fuzzysmc.vehicles import Vehicle
@@ -267,6 +268,9 @@ def decide(
     u_prev: float,
     use_vz: bool,
     gain: float = 1.0,
+    voltage: float | None = None,
+    blend: float = CURVE_BLEND,
+    rest: int = 0,
 ) -> Decision:
     """One control period of the bridge: heave rate, controller step, ``z`` command.
 
@@ -292,6 +296,10 @@ def decide(
     gain
         The vehicle's pilot gain times ``JS_THR_GAIN`` (:func:`~fuzzysmc.mavlink.mapping.thrust_to_z`):
         the authority is ``gain`` times the vehicle's thrust limits.
+    voltage, blend, rest
+        With ``voltage`` (V), ``z`` inverts the vehicle's measured curve (``blend``: N per
+        thruster; ``rest``: the side of its dead zone a request rests on;
+        :func:`~fuzzysmc.mavlink.mapping.allocate`) and the authority is the curve's at ``gain``.
     """
     if use_vz:
         z_m, w_m = depth, vz
@@ -300,7 +308,13 @@ def decide(
     u, sig, st = stepper.step(t, z_m, w_m, *ref)
     if st != "ok":
         return Decision(z_m, w_m, u, sig, Z_NEUTRAL, 0.0, False, "controller_nonfinite")
-    cmd = thrust_to_z(vehicle, u, gain)
-    lo, hi = vehicle.thrust_limits
-    commanded = min(max(u, gain * lo), gain * hi)
+    cmd = thrust_to_z(vehicle, u, gain, voltage, blend, rest)
+    if voltage is None or vehicle.curve == "linear":
+        lo, hi = (gain * limit for limit in vehicle.thrust_limits)
+    else:
+        lo, hi = (
+            z_to_thrust(vehicle, Z_MAX, gain, voltage),
+            z_to_thrust(vehicle, Z_MIN, gain, voltage),
+        )
+    commanded = min(max(u, lo), hi)
     return Decision(z_m, w_m, u, sig, cmd.z, cmd.thrust, cmd.saturated, "ok", commanded)

@@ -43,6 +43,7 @@ __all__ = [
     "ThrusterCurve",
     "curve_by_name",
     "pwm_to_command",
+    "ardusub_sitl",
     "t200",
 ]
 
@@ -52,7 +53,7 @@ KGF = 9.80665
 PWM_NEUTRAL = 1500.0
 PWM_SPAN = 400.0
 #: The thruster curves fuzzysmc ships, by name.
-CURVES = ("t200",)
+CURVES = ("t200", "ardusub_sitl")
 _DATA = Path(__file__).with_name("data")
 
 
@@ -168,6 +169,24 @@ class ThrusterCurve:
         r = self.row(voltage)
         return r[..., 0], r[..., -1]
 
+    def dead_zone(self, voltage: float) -> tuple[float, float, float, float]:
+        """``(c_lo, c_hi, t_lo, t_hi)`` at ``voltage`` (V): the outermost commands of the zero-thrust
+        band around neutral (``c_lo <= 0 <= c_hi``) and the thrusts (N) of the grid's next commands
+        beyond them (``t_lo < 0 < t_hi``: the smallest thrust each way)."""
+        r = self.row(voltage)
+        c = self.commands
+        zero = r == 0.0
+        j0 = int(np.argmin(np.abs(c)))
+        hi = j0
+        while hi + 1 < c.size and zero[hi + 1]:
+            hi += 1
+        lo = j0
+        while lo > 0 and zero[lo - 1]:
+            lo -= 1
+        t_hi = float(r[min(hi + 1, c.size - 1)])
+        t_lo = float(r[max(lo - 1, 0)])
+        return float(c[lo]), float(c[hi]), t_lo, t_hi
+
     def command(self, thrust: ArrayLike, voltage: ArrayLike, blend: ArrayLike = 0.0) -> FloatArray:
         """The command giving ``thrust`` (N, one thruster) at ``voltage`` (V) (module docstring).
 
@@ -246,8 +265,48 @@ def t200() -> ThrusterCurve:
     )
 
 
+#: ArduSub SITL's simulated thruster (ArduPilot ``libraries/SITL/SIM_Submarine.cpp``, master
+#: 2025-07, the shared binary's 90700977c553): full thrust (N) of one thruster and the ESC dead
+#: zone (µs either side of 1500 µs, exclusive: 1475 and 1525 µs give no thrust).
+SITL_THRUST = 51.48
+SITL_DEADZONE_US = 25.0
+
+
+@lru_cache(maxsize=1)
+def ardusub_sitl() -> ThrusterCurve:
+    """ArduSub SITL's submarine thruster: ``T = 51.48 N c |c|`` outside ``1475-1525 µs`` (0 inside
+    and at the edges), ``c = (PWM - 1500)/400``, the same at every voltage (SITL's model has none:
+    one row, at 16 V), tabulated every microsecond from 1100 to 1900 µs.
+
+    Examples
+    --------
+    >>> c = ardusub_sitl()
+    >>> float(c.thrust_pwm(1525.0, 16.0)), round(float(c.thrust_pwm(1700.0, 16.0)), 3)
+    (0.0, 12.87)
+    >>> round(float(c.thrust_pwm(1100.0, 12.0)), 2)
+    -51.48
+    >>> [round(x, 4) for x in c.dead_zone(16.0)]  # 1475 and 1525 us; 51.48 N (26/400)^2 each way
+    [-0.0625, 0.0625, -0.2175, 0.2175]
+    """
+    pwm = np.arange(1100.0, 1900.0 + 0.5, 1.0)
+    commands = pwm_to_command(pwm)
+    live = np.abs(pwm - PWM_NEUTRAL) > SITL_DEADZONE_US
+    thrust = np.where(live, SITL_THRUST * commands * np.abs(commands), 0.0)
+    return ThrusterCurve(
+        "ardusub_sitl",
+        commands,
+        np.array([16.0]),
+        thrust[None, :],
+        source="ArduPilot libraries/SITL/SIM_Submarine.cpp (Submarine::calculate_forces): "
+        "thrust = output |output| frame thrust 51.48 N, output = (pwm - 1500)/400 outside the "
+        "1475-1525 us dead zone",
+    )
+
+
 def curve_by_name(name: str) -> ThrusterCurve:
     """The shipped curve ``name`` (one of :data:`CURVES`)."""
     if name == "t200":
         return t200()
+    if name == "ardusub_sitl":
+        return ardusub_sitl()
     raise ValueError(f"unknown thruster curve {name!r} (known: {', '.join(CURVES)})")
