@@ -68,6 +68,15 @@ SITL_WATER = 1024.0
 measured), not with the real frame's alternating signs; its thrusters have no first-order lag
 that the log could separate from the transport delay (only their combination is determined)."""
 FIRST_THRUST_US = 5.0  # µs away from the first logged PWM: the first thrust
+RETUNE = {"controller.lam": 1.0, "controller.k": 15.0, "controller.phi": 2.0,
+          "estimator.noise_std": 0.25}  # fmt: skip
+"""What the lane changes in the starting design before flying it (``--as-designed``: nothing;
+``--set``: more), measured on SITL (``docs/sitl/README.md``, docs/assumptions.md "The SITL lane's
+retuned design"): a slope of 1 1/s (the design's 2/3 of 0.7 w_inf/dz assumes full thrust, but
+the pilot gain 0.5 leaves a quarter of SITL's quadratic thrust, and IAE ~ dz/lam), a hitting gain
+of 15 N, a boundary layer of 2 m/s (K/phi = 7.5 N per m/s: the pressure depth's 8-12 cm of noise
+through the heave-rate estimate then moves the thrust by tenths of a newton, not across the dead
+zone) and the model estimator told 0.25 m of noise (it leans on the identified model)."""
 
 
 def _free_instance(first: int = 1, last: int = 60) -> int:
@@ -300,8 +309,7 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
             "simulation.dt": 1.0 / a.rate, "estimator.kind": a.estimator,
             "estimator.noise_std": noise, **a.set,
         })  # fmt: skip
-        if a.set:
-            facts["flown_overrides"] = a.set
+        facts["flown_overrides"] = a.set or "none (as designed)"
         dt = 1.0 / a.rate
         policy = ControllerThrust(CStepper.from_scenario(sc, dt), RateEstimator(sc, dt), vehicle,
                                   sc.reference, **a.map)  # fmt: skip
@@ -365,7 +373,16 @@ def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: 
     design = out / "design.toml"
     (out / "design.txt").write_text(
         _fuzzysmc(
-            s, "design", str(ident), "--step", f"{a.step:g}", "--out", str(design), "--force"
+            s,
+            "design",
+            str(ident),
+            "--step",
+            f"{a.step:g}",
+            "--controller",
+            a.controller,
+            "--out",
+            str(design),
+            "--force",
         )  # fmt: skip
     )
     idv = load_vehicle(ident)
@@ -434,6 +451,14 @@ def main(argv: list[str] | None = None) -> int:
                    "pressure depth has about 8 cm of noise; 0: raw)")  # fmt: skip
     p.add_argument("--design", type=Path, default=None,
                    help="fly this scenario instead of excite -> identify -> design")  # fmt: skip
+    p.add_argument("--controller", default="smc",
+                   choices=("smc", "fsmc_slope", "fsmc_intercept", "fsmc_gain", "fsmc_all"),
+                   help="fuzzysmc design --controller (default: smc)")  # fmt: skip
+    p.add_argument(
+        "--as-designed",
+        action="store_true",
+        help="fly the design as written (default: with the lane's retuning, RETUNE)",
+    )
     p.add_argument("--rest", type=int, default=1, choices=(-1, 0, 1),
                    help="side of the thrusters' dead zone a small request rests on (+1 down: "
                    "SITL's vehicle is buoyant; 0: the exact inverse)")  # fmt: skip
@@ -451,7 +476,7 @@ def main(argv: list[str] | None = None) -> int:
             sets[key] = json.loads(text)
         except ValueError:
             sets[key] = text
-    a.set = sets
+    a.set = ({} if a.as_designed or a.controller != "smc" else dict(RETUNE)) | sets
     a.sitl = a.sitl if a.sitl is not None else default_sitl()
     a.parm = a.parm if a.parm is not None else a.sitl.parent / "sub-6dof.parm"
     for what, path in (("--sitl", a.sitl), ("--parm", a.parm)):
