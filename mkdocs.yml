@@ -69,6 +69,11 @@ nav:
       - Export the controller to C: howto/export.md
       - Fly the MAVLink simulator: howto/mavlink-sim.md
       - Fly it over MAVLink (ArduSub): mavlink.md
+      - The ArduSub SITL lane:
+          - What the committed run shows: sitl/README.md
+          - Lane, home 584 m: sitl/lane.md
+          - Lane, home 0: sitl/home0/lane.md
+          - SITL's thrusters measured: sitl/probe.md
       - Benchmarks: benchmarks.md
   - Reference:
       - Command line (generated): reference/cli.md
