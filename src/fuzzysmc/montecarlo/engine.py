@@ -217,6 +217,11 @@ def _run_dask(
     futures: list[Any] = []
     interrupted = False
     quiet = _QuietLogs()
+    # The I/O loop's callback errors (a connection closing while Ctrl-C reaches the process
+    # group) can be logged from its thread before this thread's SIGINT handler runs: silenced for
+    # the whole run. Task errors reach this process through the futures, not through this logger.
+    loop_errors = _QuietLogs(("tornado.application",))
+    loop_errors.on()
     main = threading.current_thread() is threading.main_thread()
 
     def on_sigint(signum: int, frame: Any) -> None:
@@ -257,6 +262,8 @@ def _run_dask(
             client.close()
             if cluster is not None:
                 cluster.close()
+        if not interrupted:  # after Ctrl-C it stays silent, as the others (_quiet_shutdown)
+            loop_errors.off()
         if main:
             signal.signal(signal.SIGINT, previous)
 
@@ -292,9 +299,11 @@ def _quiet_workers() -> Iterator[None]:
 class _QuietLogs:
     """The cluster's loggers (``distributed``, ``tornado``, ``asyncio``) silenced and restored."""
 
-    names = ("distributed", "tornado", "asyncio")
+    names: tuple[str, ...] = ("distributed", "tornado", "asyncio")
 
-    def __init__(self) -> None:
+    def __init__(self, names: tuple[str, ...] | None = None) -> None:
+        if names is not None:
+            self.names = names
         self.saved: list[tuple[logging.Logger, int]] | None = None
 
     def on(self) -> None:
