@@ -20,14 +20,16 @@ int main(int argc, char **argv)
 {
     fsmc_smc_cfg_t cfg = bench_smc_cfg;
     fsmc_smc_t ctrl;
-    fsmc_smc_out_t out;
+    fsmc_ctrl_in_t in = {FSMC_R(0.0), FSMC_R(0.0), FSMC_R(0.0), FSMC_R(10.0), FSMC_R(0.0),
+                         FSMC_R(0.0)};
+    fsmc_ctrl_out_t out;
     double acc = 0.0;
     long i, n;
     if (argc > 1 && strcmp(argv[1], "sizes") == 0) {
-        printf("fsmc_fis_t %u\nfsmc_smc_cfg_t %u\nfsmc_smc_t %u\nfsmc_smc_out_t %u\n"
+        printf("fsmc_fis_t %u\nfsmc_smc_cfg_t %u\nfsmc_smc_t %u\nfsmc_ctrl_out_t %u\n"
                "fsmc_fis_mu_t %u\nfsmc_pid_t %u\n",
                (unsigned)sizeof(fsmc_fis_t), (unsigned)sizeof(fsmc_smc_cfg_t),
-               (unsigned)sizeof(fsmc_smc_t), (unsigned)sizeof(fsmc_smc_out_t),
+               (unsigned)sizeof(fsmc_smc_t), (unsigned)sizeof(fsmc_ctrl_out_t),
                (unsigned)sizeof(fsmc_fis_mu_t), (unsigned)sizeof(fsmc_pid_t));
         return 0;
     }
@@ -46,10 +48,9 @@ int main(int argc, char **argv)
         return 2;
     }
     for (i = 0; i < n; ++i) { /* sweep e over [-12, 12] m and e_dot over [-2.5, 2.5] m/s */
-        const fsmc_real_t z = (fsmc_real_t)(i % 1000) * FSMC_R(0.024) - FSMC_R(2.0);
-        const fsmc_real_t w = (fsmc_real_t)((i * 7) % 1000) * FSMC_R(0.005) - FSMC_R(2.5);
-        (void)fsmc_smc_step(&ctrl, FSMC_R(0.0), z, w, FSMC_R(10.0), FSMC_R(0.0), FSMC_R(0.0),
-                            &out);
+        in.z = (fsmc_real_t)(i % 1000) * FSMC_R(0.024) - FSMC_R(2.0);
+        in.w = (fsmc_real_t)((i * 7) % 1000) * FSMC_R(0.005) - FSMC_R(2.5);
+        (void)fsmc_smc_step(&ctrl, &in, &out);
         acc += (double)out.u;
     }
     return (acc > 0.0) ? 0 : 1;

@@ -109,7 +109,7 @@ int main(int argc, char **argv)
     const fsmc_real_t z_target = FSMC_R(10.0);               /* m */
     fsmc_smc_cfg_t cfg = {0};
     fsmc_smc_t ctrl;
-    fsmc_smc_out_t out;
+    fsmc_ctrl_out_t out;
     ap_ab_filter_t vel = {FSMC_R(0.0), FSMC_R(0.0), FSMC_R(0.0), FSMC_R(0.0)};
     long k, n = (long)(60.0 * rate_hz + 0.5), faults = 0;
     double err;
@@ -142,12 +142,17 @@ int main(int argc, char **argv)
     }
 
     for (k = 0; k < n; ++k) {
-        const fsmc_real_t t = (fsmc_real_t)k * dt;
+        fsmc_ctrl_in_t in;
         fsmc_real_t u;
         ap_ab_update(&vel, read_depth_sensor(), dt);
+        in.t = (fsmc_real_t)k * dt; /* s */
+        in.z = vel.z;               /* m, filtered depth */
+        in.w = vel.w;               /* m/s, filtered heave rate */
         /* set point: z_d = 10 m, zd_dot = zd_ddot = 0 (a trajectory generator would feed them) */
-        if (fsmc_smc_step(&ctrl, t, vel.z, vel.w, z_target, FSMC_R(0.0), FSMC_R(0.0), &out) !=
-            FSMC_OK) {
+        in.z_d = z_target;
+        in.zd_dot = FSMC_R(0.0);
+        in.zd_ddot = FSMC_R(0.0);
+        if (fsmc_smc_step(&ctrl, &in, &out) != FSMC_OK) {
             ++faults; /* out.u is 0: a safe command; count and report the sensor fault */
         }
         u = out.u;

@@ -3,6 +3,8 @@
 #include "fsmc/baselines.h"
 #include "fsmc/surface.h"
 
+#include "ctrl_common.h"
+
 /* numpy.sign: -1, 0, +1, NaN for NaN */
 static fsmc_real_t fsmc_bl_sign_(fsmc_real_t x)
 {
@@ -18,35 +20,6 @@ static fsmc_real_t fsmc_bl_sign_(fsmc_real_t x)
 static int fsmc_bl_pos_(fsmc_real_t x) { return isfinite(x) && x > FSMC_R(0.0); }
 
 static int fsmc_bl_sigma_ok_(fsmc_real_t s) { return s == FSMC_R(1.0) || s == FSMC_R(-1.0); }
-
-static void fsmc_bl_clear_(fsmc_baseline_out_t *o)
-{
-    o->u = o->s = o->s_nom = o->lam = o->gamma = o->k = o->u_eq = o->u_sw = (fsmc_real_t)NAN;
-    o->v = o->integral = o->w_d = o->u_ff = (fsmc_real_t)NAN;
-    o->nonfinite = FSMC_R(0.0);
-}
-
-/* 1 when any input of a step is NaN/Inf (docs/architecture.md, "Non-finite values"). */
-static int fsmc_bl_bad_(fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
-                        fsmc_real_t zd_ddot)
-{
-    return !(isfinite(z) && isfinite(w) && isfinite(z_d) && isfinite(zd_dot) &&
-             isfinite(zd_ddot));
-}
-
-/* A rejected step: u = 0 (and u_eq = u_sw = 0 for the controllers that have them), every other
- * signal NaN, nonfinite = 1; the caller leaves the state unchanged. */
-static fsmc_status_t fsmc_bl_reject_(fsmc_baseline_out_t *o, int has_eq)
-{
-    fsmc_bl_clear_(o);
-    o->u = FSMC_R(0.0);
-    if (has_eq) {
-        o->u_eq = FSMC_R(0.0);
-        o->u_sw = FSMC_R(0.0);
-    }
-    o->nonfinite = FSMC_R(1.0);
-    return FSMC_ERR_NONFINITE;
-}
 
 /* ---------------------------------------------------------------- super-twisting */
 
@@ -72,34 +45,34 @@ void fsmc_stsmc_reset(fsmc_stsmc_t *obj)
     }
 }
 
-fsmc_status_t fsmc_stsmc_step(fsmc_stsmc_t *obj, fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d,
-                              fsmc_real_t zd_dot, fsmc_real_t zd_ddot, fsmc_baseline_out_t *out)
+fsmc_status_t fsmc_stsmc_step(fsmc_stsmc_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out)
 {
     const fsmc_stsmc_cfg_t *g;
-    fsmc_real_t sg, e, e_dot, lam, s, u_eq, sgn, v, u_sw, u;
-    if (obj == 0 || out == 0) {
+    fsmc_real_t w, sg, e, e_dot, lam, s, u_eq, sgn, v, u_sw, u;
+    if (obj == 0 || in == 0 || out == 0) {
         return FSMC_ERR_NULL;
     }
-    if (fsmc_bl_bad_(z, w, z_d, zd_dot, zd_ddot)) {
-        return fsmc_bl_reject_(out, 1);
+    if (fsmc_ctrl_in_bad_(in)) {
+        return fsmc_ctrl_reject_(out, 1);
     }
     g = &obj->cfg;
+    w = in->w;
     sg = g->sigma;
-    e = sg * (z - z_d);
-    e_dot = sg * (w - zd_dot);
+    e = sg * (in->z - in->z_d);
+    e_dot = sg * (w - in->zd_dot);
     lam = g->lam;
     s = e_dot + lam * e;
     u_eq = fsmc_model_force(&g->model, w) + g->model.d_hat +
-           g->model.m_hat * (zd_ddot - sg * lam * e_dot);
+           g->model.m_hat * (in->zd_ddot - sg * lam * e_dot);
     sgn = fsmc_bl_sign_(s);
     v = obj->v;
     u_sw = -sg * ((g->k1 * FSMC_SQRT(FSMC_FABS(s))) * sgn + v);
     u = u_eq + u_sw;
     if (!isfinite(u)) {
-        return fsmc_bl_reject_(out, 1);
+        return fsmc_ctrl_reject_(out, 1);
     }
     obj->v = v + g->dt * g->k2 * sgn;
-    fsmc_bl_clear_(out);
+    fsmc_ctrl_clear_(out);
     out->u = u;
     out->s = s;
     out->s_nom = s;
@@ -139,23 +112,23 @@ void fsmc_ismc_reset(fsmc_ismc_t *obj)
     }
 }
 
-fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d,
-                             fsmc_real_t zd_dot, fsmc_real_t zd_ddot, fsmc_baseline_out_t *out)
+fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out)
 {
     const fsmc_ismc_cfg_t *g;
-    fsmc_real_t sg, lam, lam2, e, e_dot, i_k, gamma, s, u_eq, u_sw, u;
-    if (obj == 0 || out == 0) {
+    fsmc_real_t w, sg, lam, lam2, e, e_dot, i_k, gamma, s, u_eq, u_sw, u;
+    if (obj == 0 || in == 0 || out == 0) {
         return FSMC_ERR_NULL;
     }
-    if (fsmc_bl_bad_(z, w, z_d, zd_dot, zd_ddot)) {
-        return fsmc_bl_reject_(out, 1);
+    if (fsmc_ctrl_in_bad_(in)) {
+        return fsmc_ctrl_reject_(out, 1);
     }
     g = &obj->cfg;
+    w = in->w;
     sg = g->sigma;
     lam = g->lam;
     lam2 = lam * lam;
-    e = sg * (z - z_d);
-    e_dot = sg * (w - zd_dot);
+    e = sg * (in->z - in->z_d);
+    e_dot = sg * (w - in->zd_dot);
     if (obj->started) {
         i_k = obj->integral;
     } else { /* initialised at the first accepted step */
@@ -165,15 +138,15 @@ fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, fsmc_real_t z, fsmc_real_t w, fsm
     gamma = lam2 * i_k;
     s = e_dot + FSMC_R(2.0) * lam * e + gamma;
     u_eq = fsmc_model_force(&g->model, w) + g->model.d_hat +
-           g->model.m_hat * (zd_ddot - sg * (FSMC_R(2.0) * lam * e_dot + lam2 * e));
+           g->model.m_hat * (in->zd_ddot - sg * (FSMC_R(2.0) * lam * e_dot + lam2 * e));
     u_sw = -sg * g->k * fsmc_surface_switch(g->switching, s / g->phi);
     u = u_eq + u_sw;
     if (!isfinite(u)) {
-        return fsmc_bl_reject_(out, 1);
+        return fsmc_ctrl_reject_(out, 1);
     }
     obj->started = 1;
     obj->integral = i_k + g->dt * e;
-    fsmc_bl_clear_(out);
+    fsmc_ctrl_clear_(out);
     out->u = u;
     out->s = s;
     out->s_nom = e_dot + lam * e;
@@ -211,39 +184,40 @@ void fsmc_cascade_reset(fsmc_cascade_t *obj)
     }
 }
 
-fsmc_status_t fsmc_cascade_step(fsmc_cascade_t *obj, fsmc_real_t z, fsmc_real_t w,
-                                fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
-                                fsmc_baseline_out_t *out)
+fsmc_status_t fsmc_cascade_step(fsmc_cascade_t *obj, const fsmc_ctrl_in_t *in,
+                                fsmc_ctrl_out_t *out)
 {
     const fsmc_cascade_cfg_t *g;
-    fsmc_real_t e_p, w_d, e_w, u_ff, i_k, u_raw, lim, e_dot;
+    fsmc_real_t w, zd_dot, e_p, w_d, e_w, u_ff, i_k, u_raw, lim, e_dot;
     int wind;
-    if (obj == 0 || out == 0) {
+    if (obj == 0 || in == 0 || out == 0) {
         return FSMC_ERR_NULL;
     }
-    if (fsmc_bl_bad_(z, w, z_d, zd_dot, zd_ddot)) {
-        return fsmc_bl_reject_(out, 0);
+    if (fsmc_ctrl_in_bad_(in)) {
+        return fsmc_ctrl_reject_(out, 0);
     }
     g = &obj->cfg;
+    w = in->w;
+    zd_dot = in->zd_dot;
     lim = g->u_limit;
-    e_p = z_d - z;
+    e_p = in->z_d - in->z;
     w_d = g->kp_depth * e_p + zd_dot;
     w_d = (w_d < -g->rate_max) ? -g->rate_max : w_d; /* min(max(x, -r), r) */
     w_d = (w_d > g->rate_max) ? g->rate_max : w_d;
     e_w = w_d - w;
     u_ff = g->feedforward ? fsmc_model_force(&g->model, w_d) + g->model.d_hat +
-                                g->model.m_hat * zd_ddot
+                                g->model.m_hat * in->zd_ddot
                           : FSMC_R(0.0);
     i_k = obj->integral;
     u_raw = g->kp_rate * e_w + g->ki_rate * i_k + u_ff;
     if (!isfinite(u_raw)) {
-        return fsmc_bl_reject_(out, 0);
+        return fsmc_ctrl_reject_(out, 0);
     }
     wind = (u_raw > lim && e_w > FSMC_R(0.0)) || (u_raw < -lim && e_w < FSMC_R(0.0));
     if (!wind) {
         obj->integral = i_k + e_w * g->dt;
     }
-    fsmc_bl_clear_(out);
+    fsmc_ctrl_clear_(out);
     out->u = (u_raw < -lim) ? -lim : ((u_raw > lim) ? lim : u_raw);
     e_dot = w - zd_dot;
     out->s = e_dot - g->kp_depth * e_p;

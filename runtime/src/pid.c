@@ -1,6 +1,8 @@
 /* PID depth baseline with conditional-integration anti-windup (docs/architecture.md). */
 #include "fsmc/pid.h"
 
+#include "ctrl_common.h"
+
 fsmc_status_t fsmc_pid_init(fsmc_pid_t *obj, const fsmc_pid_cfg_t *cfg)
 {
     if (obj == 0 || cfg == 0) {
@@ -23,33 +25,30 @@ void fsmc_pid_reset(fsmc_pid_t *obj)
     }
 }
 
-fsmc_status_t fsmc_pid_step(fsmc_pid_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_real_t w,
-                            fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
-                            fsmc_real_t *u)
+fsmc_status_t fsmc_pid_step(fsmc_pid_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out)
 {
     const fsmc_pid_cfg_t *cfg;
     fsmc_real_t e, e_dot, u_raw, lim;
-    if (obj == 0 || u == 0) {
+    if (obj == 0 || in == 0 || out == 0) {
         return FSMC_ERR_NULL;
     }
-    if (!(isfinite(t) && isfinite(z) && isfinite(w) && isfinite(z_d) && isfinite(zd_dot) &&
-          isfinite(zd_ddot))) {
-        *u = FSMC_R(0.0);
-        return FSMC_ERR_NONFINITE;
+    if (fsmc_ctrl_in_bad_(in)) {
+        return fsmc_ctrl_reject_(out, 0);
     }
     cfg = &obj->cfg;
     lim = cfg->u_limit;
-    e = z_d - z;          /* m */
-    e_dot = zd_dot - w;   /* m/s */
+    e = in->z_d - in->z;        /* m */
+    e_dot = in->zd_dot - in->w; /* m/s */
     u_raw = cfg->kp * e + cfg->ki * obj->integral + cfg->kd * e_dot; /* N */
     if (!isfinite(u_raw)) {
-        *u = FSMC_R(0.0);
-        return FSMC_ERR_NONFINITE;
+        return fsmc_ctrl_reject_(out, 0);
     }
     /* conditional integration: frozen while saturated and the error drives further out */
     if (!((u_raw > lim && e > FSMC_R(0.0)) || (u_raw < -lim && e < FSMC_R(0.0)))) {
         obj->integral = obj->integral + e * cfg->dt;
     }
-    *u = (u_raw < -lim) ? -lim : ((u_raw > lim) ? lim : u_raw); /* clip(u_raw, -lim, lim) */
+    fsmc_ctrl_clear_(out);
+    out->u = (u_raw < -lim) ? -lim : ((u_raw > lim) ? lim : u_raw); /* clip(u_raw, -lim, lim) */
+    out->integral = obj->integral; /* m s, after the update */
     return FSMC_OK;
 }

@@ -227,22 +227,29 @@
     X(fsmc_sim_run_t) X(fsmc_curve_t) X(fsmc_sim_metrics_t) X(fsmc_sim_out_t) X(fsmc_sim_abi_t) \
     X(fsmc_abi_field_t)
 
-/* The incremental controller (fsmc_sim_ctrl_init/step): the signals it returns, and its state,
- * which the binding allocates (only the sizes of the kinds' members matter to it). */
+/* The incremental controller (fsmc_sim_ctrl_init/step): the inputs and the signals of a step
+ * (fsmc/ctrl.h), and its state, which the binding allocates (only the sizes of the kinds' members
+ * matter to it). */
 #define FSMC_ABI_CTRL_STEP_FIELDS(X) \
-    X(fsmc_sim_ctrl_sig_t, u, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, s, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, s_nom, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, lam, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, gamma, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, k, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, u_eq, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, u_sw, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, v, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, integral, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, w_d, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, u_ff, fsmc_real_t) \
-    X(fsmc_sim_ctrl_sig_t, nonfinite, fsmc_real_t) \
+    X(fsmc_ctrl_in_t, t, fsmc_real_t) \
+    X(fsmc_ctrl_in_t, z, fsmc_real_t) \
+    X(fsmc_ctrl_in_t, w, fsmc_real_t) \
+    X(fsmc_ctrl_in_t, z_d, fsmc_real_t) \
+    X(fsmc_ctrl_in_t, zd_dot, fsmc_real_t) \
+    X(fsmc_ctrl_in_t, zd_ddot, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, u, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, s, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, s_nom, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, lam, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, gamma, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, k, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, u_eq, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, u_sw, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, v, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, integral, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, w_d, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, u_ff, fsmc_real_t) \
+    X(fsmc_ctrl_out_t, nonfinite, fsmc_real_t) \
     X(fsmc_sim_ctrl_state_t, kind, int32_t) \
     X(fsmc_sim_ctrl_state_t, smc, fsmc_smc_t) \
     X(fsmc_sim_ctrl_state_t, pid, fsmc_pid_t) \
@@ -252,7 +259,7 @@
     X(fsmc_sim_ctrl_state_t, has_est, int32_t) \
     X(fsmc_sim_ctrl_state_t, est, fsmc_est_t)
 
-#define FSMC_ABI_CTRL_STEP_STRUCTS(X) X(fsmc_sim_ctrl_sig_t) X(fsmc_sim_ctrl_state_t)
+#define FSMC_ABI_CTRL_STEP_STRUCTS(X) X(fsmc_ctrl_in_t) X(fsmc_ctrl_out_t) X(fsmc_sim_ctrl_state_t)
 
 /* The incremental estimator (fsmc_sim_est_init/step): its state, which the binding allocates, and
  * the estimates it returns. */

@@ -19,7 +19,7 @@ static int fsmc_isnan_(fsmc_real_t x) { return x != x; }
 typedef fsmc_sim_ctrl_state_t fsmc_sim_ctrl_;
 
 /* Every signal a controller step may produce (NaN where it does not apply). */
-typedef fsmc_sim_ctrl_sig_t fsmc_sim_sig_;
+typedef fsmc_ctrl_out_t fsmc_sim_sig_;
 
 int64_t fsmc_sim_n_out(const fsmc_sim_cfg_t *cfg)
 {
@@ -234,8 +234,8 @@ static void fsmc_sim_control_(fsmc_sim_state_ *st, const fsmc_sim_cfg_t *cfg,
         p->eo.z_hat = p->eo.w_hat = p->eo.innovation = p->eo.nis = p->eo.x2 = p->eo.w_std =
             (fsmc_real_t)NAN;
     }
-    (void)fsmc_sim_ctrl_step_(&st->ctrl, t_k, z_in, w_in, p->z_d, p->zd_dot, p->zd_ddot,
-                              &p->c); /* 3. */
+    const fsmc_ctrl_in_t in = {t_k, z_in, w_in, p->z_d, p->zd_dot, p->zd_ddot};
+    (void)fsmc_sim_ctrl_step_(&st->ctrl, &in, &p->c); /* 3. */
     /* the controllers never return a non-finite command; 0 reaches the actuator if one did */
     p->u_s = fsmc_actuator_step(&st->act, isfinite(p->c.u) ? p->c.u : FSMC_R(0.0), dt);
     p->u_t = p->u_s; /* produced thrust: dead-band, then the map */
@@ -483,7 +483,8 @@ fsmc_status_t fsmc_sim_ctrl_replay(const fsmc_sim_ctrl_cfg_t *ctrl, int64_t n,
         const fsmc_real_t *a = in + i * 6;
         fsmc_real_t *b = out + i * FSMC_REPLAY_N_COLS;
         fsmc_sim_sig_ s;
-        const fsmc_status_t st = fsmc_sim_ctrl_step_(&c, a[0], a[1], a[2], a[3], a[4], a[5], &s);
+        const fsmc_ctrl_in_t x = {a[0], a[1], a[2], a[3], a[4], a[5]};
+        const fsmc_status_t st = fsmc_sim_ctrl_step_(&c, &x, &s);
         b[FSMC_REPLAY_U] = s.u;
         b[FSMC_REPLAY_S] = s.s;
         b[FSMC_REPLAY_S_NOM] = s.s_nom;

@@ -14,9 +14,6 @@
  * public state of fsmc_sim_ctrl_init/step (below) is the same struct. */
 typedef fsmc_sim_ctrl_state_t fsmc_sim_ctrl_;
 
-/* Every signal a controller step may produce (NaN where it does not apply). */
-typedef fsmc_sim_ctrl_sig_t fsmc_sim_sig_;
-
 fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *cfg,
                                   fsmc_real_t *phi)
 {
@@ -75,71 +72,22 @@ fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_ *c, const fsmc_sim_ctrl_cfg_t *
     return FSMC_OK;
 }
 
-static void fsmc_sim_sig_from_bl_(fsmc_sim_sig_ *sig, const fsmc_baseline_out_t *o)
+/* Every kind is stepped by the same call (fsmc/ctrl.h), which writes every field of *out. */
+fsmc_status_t fsmc_sim_ctrl_step_(fsmc_sim_ctrl_ *c, const fsmc_ctrl_in_t *in,
+                                  fsmc_ctrl_out_t *out)
 {
-    sig->u = o->u;
-    sig->s = o->s;
-    sig->s_nom = o->s_nom;
-    sig->lam = o->lam;
-    sig->gamma = o->gamma;
-    sig->k = o->k;
-    sig->u_eq = o->u_eq;
-    sig->u_sw = o->u_sw;
-    sig->v = o->v;
-    sig->integral = o->integral;
-    sig->w_d = o->w_d;
-    sig->u_ff = o->u_ff;
-    sig->nonfinite = o->nonfinite;
-}
-
-fsmc_status_t fsmc_sim_ctrl_step_(fsmc_sim_ctrl_ *c, fsmc_real_t t, fsmc_real_t z,
-                                  fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
-                                  fsmc_real_t zd_ddot, fsmc_sim_sig_ *sig)
-{
-    fsmc_status_t st;
-    fsmc_baseline_out_t bl;
-    sig->v = sig->integral = sig->w_d = sig->u_ff = (fsmc_real_t)NAN;
     switch (c->kind) {
-    case FSMC_CTRL_SMC: {
-        fsmc_smc_out_t o;
-        st = fsmc_smc_step(&c->smc, t, z, w, z_d, zd_dot, zd_ddot, &o);
-        sig->u = o.u;
-        sig->s = o.s;
-        sig->s_nom = o.s_nom;
-        sig->lam = o.lam;
-        sig->gamma = o.gamma;
-        sig->k = o.k;
-        sig->u_eq = o.u_eq;
-        sig->u_sw = o.u_sw;
-        sig->nonfinite = (st == FSMC_ERR_NONFINITE) ? FSMC_R(1.0) : FSMC_R(0.0);
-        return st;
-    }
+    case FSMC_CTRL_SMC:
+        return fsmc_smc_step(&c->smc, in, out);
     case FSMC_CTRL_PID:
-        st = fsmc_pid_step(&c->pid, t, z, w, z_d, zd_dot, zd_ddot, &sig->u);
-        sig->s = sig->s_nom = sig->lam = sig->gamma = sig->k = sig->u_eq = sig->u_sw =
-            (fsmc_real_t)NAN;
-        sig->nonfinite = (st == FSMC_ERR_NONFINITE) ? FSMC_R(1.0) : FSMC_R(0.0);
-        sig->integral = (st == FSMC_OK) ? c->pid.integral : (fsmc_real_t)NAN; /* m s */
-        return st;
-    default:
-        break;
-    }
-    if (!isfinite(t)) {
-        z = (fsmc_real_t)NAN; /* the baselines take no t: a non-finite t rejects their step too */
-    }
-    switch (c->kind) {
+        return fsmc_pid_step(&c->pid, in, out);
     case FSMC_CTRL_STSMC:
-        st = fsmc_stsmc_step(&c->stsmc, z, w, z_d, zd_dot, zd_ddot, &bl);
-        break;
+        return fsmc_stsmc_step(&c->stsmc, in, out);
     case FSMC_CTRL_ISMC:
-        st = fsmc_ismc_step(&c->ismc, z, w, z_d, zd_dot, zd_ddot, &bl);
-        break;
+        return fsmc_ismc_step(&c->ismc, in, out);
     default:
-        st = fsmc_cascade_step(&c->cascade, z, w, z_d, zd_dot, zd_ddot, &bl);
-        break;
+        return fsmc_cascade_step(&c->cascade, in, out);
     }
-    fsmc_sim_sig_from_bl_(sig, &bl);
-    return st;
 }
 
 void fsmc_sim_ctrl_reset_(fsmc_sim_ctrl_ *c)
@@ -194,12 +142,11 @@ void fsmc_sim_ctrl_reset(fsmc_sim_ctrl_state_t *state)
     }
 }
 
-fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, fsmc_real_t t, fsmc_real_t z,
-                                 fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
-                                 fsmc_real_t zd_ddot, fsmc_sim_ctrl_sig_t *out)
+fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, const fsmc_ctrl_in_t *in,
+                                 fsmc_ctrl_out_t *out)
 {
-    if (state == 0 || out == 0) {
+    if (state == 0 || in == 0 || out == 0) {
         return FSMC_ERR_NULL;
     }
-    return fsmc_sim_ctrl_step_(state, t, z, w, z_d, zd_dot, zd_ddot, out);
+    return fsmc_sim_ctrl_step_(state, in, out);
 }

@@ -13,10 +13,10 @@
  * integral SMC; *phi receives the boundary layer of the reaching metrics. */
 fsmc_status_t fsmc_sim_ctrl_init_(fsmc_sim_ctrl_state_t *c, const fsmc_sim_ctrl_cfg_t *cfg,
                                   fsmc_real_t *phi);
-/* One step of the controller (not the estimator); every field of *sig is written. */
-fsmc_status_t fsmc_sim_ctrl_step_(fsmc_sim_ctrl_state_t *c, fsmc_real_t t, fsmc_real_t z,
-                                  fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
-                                  fsmc_real_t zd_ddot, fsmc_sim_ctrl_sig_t *sig);
+/* One step of the controller (not the estimator), fsmc_<kind>_step of fsmc/ctrl.h; every field
+ * of *out is written. */
+fsmc_status_t fsmc_sim_ctrl_step_(fsmc_sim_ctrl_state_t *c, const fsmc_ctrl_in_t *in,
+                                  fsmc_ctrl_out_t *out);
 /* Reset the controller and, when present, the estimator. */
 void fsmc_sim_ctrl_reset_(fsmc_sim_ctrl_state_t *c);
 

@@ -11,7 +11,7 @@
 typedef char fsmc_sim_signals_fit_[(FSMC_SIM_N_SIGNALS <= 64) ? 1 : -1];
 
 #define FSMC_BIT_(sig) ((uint64_t)1 << (sig))
-/* the signals of the sliding-mode law (fsmc_smc_out_t without u) */
+/* the signals of the sliding-mode law (fsmc_ctrl_out_t from s to u_sw) */
 #define FSMC_SMC_BITS_                                                                       \
     (FSMC_BIT_(FSMC_SIG_S) | FSMC_BIT_(FSMC_SIG_S_NOM) | FSMC_BIT_(FSMC_SIG_LAM) |           \
      FSMC_BIT_(FSMC_SIG_GAMMA) | FSMC_BIT_(FSMC_SIG_K) | FSMC_BIT_(FSMC_SIG_U_EQ) |          \

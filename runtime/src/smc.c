@@ -5,6 +5,7 @@
  */
 #include "fsmc/smc.h"
 
+#include "ctrl_common.h"
 #include "fis_kernels.h" /* inlined, specialised inference: the tuners' input counts are fixed */
 
 /* Steps 3-5 of a 2-input tuner (slope, intercept), one specialised copy per conjunction. */
@@ -147,42 +148,27 @@ void fsmc_smc_reset(fsmc_smc_t *obj)
     }
 }
 
-static fsmc_status_t fsmc_smc_nonfinite_(fsmc_smc_out_t *out)
-{
-    const fsmc_real_t nan = (fsmc_real_t)NAN;
-    out->u = FSMC_R(0.0);
-    out->u_eq = FSMC_R(0.0);
-    out->u_sw = FSMC_R(0.0);
-    out->s = nan;
-    out->s_nom = nan;
-    out->lam = nan;
-    out->gamma = nan;
-    out->k = nan;
-    return FSMC_ERR_NONFINITE;
-}
-
-fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_real_t w,
-                            fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
-                            fsmc_smc_out_t *out)
+fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out)
 {
     const fsmc_smc_cfg_t *cfg;
     fsmc_fis_mu_t mu; /* memberships of (e, e_dot) */
     fsmc_real_t x[2];
-    fsmc_real_t e, e_dot, lam, gamma, s, s_nom, k, u_eq, u_sw, u;
+    fsmc_real_t w, zd_ddot, e, e_dot, lam, gamma, s, s_nom, k, u_eq, u_sw, u;
     int32_t quadrant; /* e * e_dot > 0: first or third quadrant of the phase plane */
     int32_t gate;
 
-    if (obj == 0 || out == 0) {
+    if (obj == 0 || in == 0 || out == 0) {
         return FSMC_ERR_NULL;
     }
-    if (!(isfinite(t) && isfinite(z) && isfinite(w) && isfinite(z_d) && isfinite(zd_dot) &&
-          isfinite(zd_ddot))) {
-        return fsmc_smc_nonfinite_(out);
+    if (fsmc_ctrl_in_bad_(in)) {
+        return fsmc_ctrl_reject_(out, 1);
     }
     cfg = &obj->cfg;
+    w = in->w;
+    zd_ddot = in->zd_ddot;
 
-    e = cfg->sigma * (z - z_d);         /* m */
-    e_dot = cfg->sigma * (w - zd_dot);  /* m/s */
+    e = cfg->sigma * (in->z - in->z_d);  /* m */
+    e_dot = cfg->sigma * (w - in->zd_dot); /* m/s */
     x[0] = e;
     x[1] = e_dot;
     quadrant = (e * e_dot > FSMC_R(0.0)) ? 1 : 0;
@@ -231,7 +217,7 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     u = u_eq + u_sw;
 
     if (!isfinite(u)) {
-        return fsmc_smc_nonfinite_(out);
+        return fsmc_ctrl_reject_(out, 1);
     }
     if (!obj->started) {
         obj->started = 1;
@@ -252,5 +238,7 @@ fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_
     out->k = k;
     out->u_eq = u_eq;
     out->u_sw = u_sw;
+    out->v = out->integral = out->w_d = out->u_ff = (fsmc_real_t)NAN; /* not in this law */
+    out->nonfinite = FSMC_R(0.0);
     return FSMC_OK;
 }

@@ -16,7 +16,7 @@ int main(int argc, char **argv)
     fsmc_fis_t slope, intercept, gain;
     fsmc_smc_cfg_t cfg = tu_paper_smc().smc;
     fsmc_smc_t c;
-    fsmc_smc_out_t o;
+    fsmc_ctrl_out_t o;
     long n = (argc > 1) ? atol(argv[1]) : 2000000L;
     long i;
     double acc = 0.0, secs;
@@ -39,7 +39,7 @@ int main(int argc, char **argv)
         /* sweep the phase plane so every branch of the memberships is exercised */
         const fsmc_real_t z = (fsmc_real_t)(i % 1000) * FSMC_R(0.004);
         const fsmc_real_t w = (fsmc_real_t)((i * 7) % 1000) * FSMC_R(0.001) - FSMC_R(0.5);
-        fsmc_smc_step(&c, FSMC_R(0.0), z, w, FSMC_R(2.0), FSMC_R(0.0), FSMC_R(0.0), &o);
+        fsmc_smc_step(&c, TU_IN(FSMC_R(0.0), z, w, FSMC_R(2.0), FSMC_R(0.0), FSMC_R(0.0)), &o);
         acc += (double)o.u;
     }
     secs = (double)(clock() - t0) / CLOCKS_PER_SEC;

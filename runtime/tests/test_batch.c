@@ -124,15 +124,16 @@ static int64_t replay(const fsmc_sim_ctrl_cfg_t *ctrl, const fsmc_sim_cfg_t *cfg
     for (k = 0; k < cfg->n_steps; ++k) {
         const fsmc_real_t t_k = (fsmc_real_t)k * cfg->dt;
         fsmc_real_t zd, zdd, zddd, u_s;
-        fsmc_smc_out_t o;
+        fsmc_ctrl_out_t o;
         fsmc_ref_eval(&run->ref, t_k, &zd, &zdd, &zddd);
         if (ctrl->kind == FSMC_CTRL_PID) {
-            const fsmc_status_t st = fsmc_pid_step(&pid, t_k, x[0], x[1], zd, zdd, zddd, &o.u);
-            o.s = o.s_nom = o.lam = o.gamma = o.k = o.u_eq = o.u_sw = (fsmc_real_t)NAN;
+            const fsmc_status_t st =
+                fsmc_pid_step(&pid, TU_IN(t_k, x[0], x[1], zd, zdd, zddd), &o);
             tr[FSMC_SIG_NONFINITE][k] = (st == FSMC_ERR_NONFINITE) ? FSMC_R(1.0) : FSMC_R(0.0);
             tr[FSMC_SIG_INTEGRAL][k] = (st == FSMC_OK) ? pid.integral : (fsmc_real_t)NAN;
         } else {
-            const fsmc_status_t st = fsmc_smc_step(&smc, t_k, x[0], x[1], zd, zdd, zddd, &o);
+            const fsmc_status_t st =
+                fsmc_smc_step(&smc, TU_IN(t_k, x[0], x[1], zd, zdd, zddd), &o);
             tr[FSMC_SIG_NONFINITE][k] = (st == FSMC_ERR_NONFINITE) ? FSMC_R(1.0) : FSMC_R(0.0);
         }
         u_s = fsmc_actuator_step(&act, o.u, cfg->dt);

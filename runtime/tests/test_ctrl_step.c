@@ -1,8 +1,11 @@
 /* The incremental controller fsmc_sim_ctrl_init/reset/step (fsmc/sim.h): for every kind, n steps
  * equal the n rows of fsmc_sim_ctrl_replay bit for bit and the kind's own step function (an
- * independent path); rejected steps (NaN depth, NaN z_d, Inf t) command 0, flag nonfinite and
- * leave the state alone; reset equals a fresh init; two states do not share anything; bad
- * arguments are refused without touching the state. */
+ * independent path), and write every field of fsmc_ctrl_out_t with its documented value
+ * (fsmc/ctrl.h, checked against fsmc_sim_ctrl_signals); rejected steps (NaN depth, NaN z_d,
+ * Inf t) command 0, flag nonfinite and leave the state alone; reset equals a fresh init; two
+ * states do not share anything; bad arguments are refused without touching the state. */
+#include <stddef.h>
+
 #include "test_util.h"
 
 enum { N = 64 };
@@ -71,7 +74,7 @@ static fsmc_sim_ctrl_cfg_t make_cfg(int kind, int fuzzy)
 
 static int same_real(fsmc_real_t a, fsmc_real_t b) { return a == b || (a != a && b != b); }
 
-static int sig_same(const fsmc_sim_ctrl_sig_t *a, const fsmc_sim_ctrl_sig_t *b)
+static int sig_same(const fsmc_ctrl_out_t *a, const fsmc_ctrl_out_t *b)
 {
     return same_real(a->u, b->u) && same_real(a->s, b->s) && same_real(a->s_nom, b->s_nom) &&
            same_real(a->lam, b->lam) && same_real(a->gamma, b->gamma) &&
@@ -81,68 +84,118 @@ static int sig_same(const fsmc_sim_ctrl_sig_t *a, const fsmc_sim_ctrl_sig_t *b)
            same_real(a->u_ff, b->u_ff) && same_real(a->nonfinite, b->nonfinite);
 }
 
-static fsmc_status_t step_row(fsmc_sim_ctrl_state_t *s, int i, fsmc_sim_ctrl_sig_t *o)
+static fsmc_status_t step_row(fsmc_sim_ctrl_state_t *s, int i, fsmc_ctrl_out_t *o)
 {
     const fsmc_real_t *a = g_in[i];
-    return fsmc_sim_ctrl_step(s, a[0], a[1], a[2], a[3], a[4], a[5], o);
+    const fsmc_ctrl_in_t in = {a[0], a[1], a[2], a[3], a[4], a[5]};
+    return fsmc_sim_ctrl_step(s, &in, o);
 }
 
 static int is_rejected_row(int i) { return i == 7 || i == 20 || i == 33; }
 
 /* The kind's own step function on its own state: the oracle independent of the dispatcher. */
-static fsmc_status_t direct_step(int kind, void *obj, int i, fsmc_sim_ctrl_sig_t *o)
+static fsmc_status_t direct_step(int kind, void *obj, int i, fsmc_ctrl_out_t *o)
 {
     const fsmc_real_t *a = g_in[i];
-    const fsmc_real_t nan = (fsmc_real_t)NAN;
-    fsmc_baseline_out_t bl;
-    fsmc_status_t st;
-    fsmc_real_t z = a[1];
-    o->v = o->integral = o->w_d = o->u_ff = nan;
-    if (kind == FSMC_CTRL_SMC) {
-        fsmc_smc_out_t so;
-        st = fsmc_smc_step((fsmc_smc_t *)obj, a[0], a[1], a[2], a[3], a[4], a[5], &so);
-        o->u = so.u;
-        o->s = so.s;
-        o->s_nom = so.s_nom;
-        o->lam = so.lam;
-        o->gamma = so.gamma;
-        o->k = so.k;
-        o->u_eq = so.u_eq;
-        o->u_sw = so.u_sw;
-        o->nonfinite = st == FSMC_ERR_NONFINITE ? FSMC_R(1.0) : FSMC_R(0.0);
-        return st;
+    const fsmc_ctrl_in_t in = {a[0], a[1], a[2], a[3], a[4], a[5]};
+    switch (kind) {
+    case FSMC_CTRL_SMC:
+        return fsmc_smc_step((fsmc_smc_t *)obj, &in, o);
+    case FSMC_CTRL_PID:
+        return fsmc_pid_step((fsmc_pid_t *)obj, &in, o);
+    case FSMC_CTRL_STSMC:
+        return fsmc_stsmc_step((fsmc_stsmc_t *)obj, &in, o);
+    case FSMC_CTRL_ISMC:
+        return fsmc_ismc_step((fsmc_ismc_t *)obj, &in, o);
+    default:
+        return fsmc_cascade_step((fsmc_cascade_t *)obj, &in, o);
     }
-    if (kind == FSMC_CTRL_PID) {
-        st = fsmc_pid_step((fsmc_pid_t *)obj, a[0], a[1], a[2], a[3], a[4], a[5], &o->u);
-        o->s = o->s_nom = o->lam = o->gamma = o->k = o->u_eq = o->u_sw = nan;
-        o->integral = st == FSMC_OK ? ((fsmc_pid_t *)obj)->integral : nan; /* m s, as the batch */
-        o->nonfinite = st == FSMC_ERR_NONFINITE ? FSMC_R(1.0) : FSMC_R(0.0);
-        return st;
+}
+
+/* Each field of fsmc_ctrl_out_t but u, and its signal in the table of fsmc_sim_ctrl_signals. */
+static const struct {
+    size_t offset;
+    int sig;
+} g_fields[] = {
+    {offsetof(fsmc_ctrl_out_t, s), FSMC_SIG_S},
+    {offsetof(fsmc_ctrl_out_t, s_nom), FSMC_SIG_S_NOM},
+    {offsetof(fsmc_ctrl_out_t, lam), FSMC_SIG_LAM},
+    {offsetof(fsmc_ctrl_out_t, gamma), FSMC_SIG_GAMMA},
+    {offsetof(fsmc_ctrl_out_t, k), FSMC_SIG_K},
+    {offsetof(fsmc_ctrl_out_t, u_eq), FSMC_SIG_U_EQ},
+    {offsetof(fsmc_ctrl_out_t, u_sw), FSMC_SIG_U_SW},
+    {offsetof(fsmc_ctrl_out_t, v), FSMC_SIG_V},
+    {offsetof(fsmc_ctrl_out_t, integral), FSMC_SIG_INTEGRAL},
+    {offsetof(fsmc_ctrl_out_t, w_d), FSMC_SIG_W_D},
+    {offsetof(fsmc_ctrl_out_t, u_ff), FSMC_SIG_U_FF},
+    {offsetof(fsmc_ctrl_out_t, nonfinite), FSMC_SIG_NONFINITE},
+};
+
+static fsmc_real_t field_of(const fsmc_ctrl_out_t *o, size_t offset)
+{
+    fsmc_real_t x;
+    memcpy(&x, (const char *)o + offset, sizeof x);
+    return x;
+}
+
+/* The documented values of fsmc/ctrl.h: a step writes every field; an accepted step's signals
+ * are finite exactly where fsmc_sim_ctrl_signals says the kind has them and NaN elsewhere, with
+ * nonfinite = 0; a rejected step has u = 0, nonfinite = 1, u_eq = u_sw = 0 (kinds with an
+ * equivalent control) and every other field NaN. */
+static int documented_values(int kind, const fsmc_ctrl_out_t *o, int rejected)
+{
+    const uint64_t bits = fsmc_sim_ctrl_signals(kind);
+    const int has_eq = (bits >> FSMC_SIG_U_EQ) & 1u;
+    size_t j;
+    if (rejected) {
+        if (!(o->u == FSMC_R(0.0) && o->nonfinite == FSMC_R(1.0))) {
+            return 0;
+        }
+    } else if (!(isfinite(o->u) && o->nonfinite == FSMC_R(0.0))) {
+        return 0;
     }
-    if (!isfinite(a[0])) {
-        z = nan; /* the baselines take no t: the documented rule of the dispatcher */
+    for (j = 0; j < sizeof g_fields / sizeof g_fields[0]; ++j) {
+        const fsmc_real_t x = field_of(o, g_fields[j].offset);
+        const int has = (int)((bits >> g_fields[j].sig) & 1u);
+        if (g_fields[j].sig == FSMC_SIG_NONFINITE) {
+            if (!has) {
+                return 0; /* every kind reports its rejections */
+            }
+            continue;
+        }
+        if (rejected) {
+            const int eq = g_fields[j].sig == FSMC_SIG_U_EQ || g_fields[j].sig == FSMC_SIG_U_SW;
+            if (!((eq && has_eq) ? x == FSMC_R(0.0) : x != x)) {
+                return 0;
+            }
+        } else if (has ? !isfinite(x) : x == x) {
+            return 0;
+        }
     }
-    if (kind == FSMC_CTRL_STSMC) {
-        st = fsmc_stsmc_step((fsmc_stsmc_t *)obj, z, a[2], a[3], a[4], a[5], &bl);
-    } else if (kind == FSMC_CTRL_ISMC) {
-        st = fsmc_ismc_step((fsmc_ismc_t *)obj, z, a[2], a[3], a[4], a[5], &bl);
-    } else {
-        st = fsmc_cascade_step((fsmc_cascade_t *)obj, z, a[2], a[3], a[4], a[5], &bl);
+    return 1;
+}
+
+static void test_documented_values(int kind)
+{
+    const fsmc_sim_ctrl_cfg_t cfg = make_cfg(kind, kind == FSMC_CTRL_SMC);
+    fsmc_sim_ctrl_state_t state;
+    int i, ok = 1;
+    TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_OK, "init kind %d", kind);
+    for (i = 0; i < N; ++i) {
+        fsmc_ctrl_out_t o;
+        size_t j;
+        o.u = FSMC_R(12345.0); /* a sentinel in every field: each must be overwritten */
+        for (j = 0; j < sizeof g_fields / sizeof g_fields[0]; ++j) {
+            const fsmc_real_t sentinel = FSMC_R(12345.0);
+            memcpy((char *)&o + g_fields[j].offset, &sentinel, sizeof sentinel);
+        }
+        (void)step_row(&state, i, &o);
+        ok = ok && documented_values(kind, &o, is_rejected_row(i));
     }
-    o->u = bl.u;
-    o->s = bl.s;
-    o->s_nom = bl.s_nom;
-    o->lam = bl.lam;
-    o->gamma = bl.gamma;
-    o->k = bl.k;
-    o->u_eq = bl.u_eq;
-    o->u_sw = bl.u_sw;
-    o->v = bl.v;
-    o->integral = bl.integral;
-    o->w_d = bl.w_d;
-    o->u_ff = bl.u_ff;
-    o->nonfinite = bl.nonfinite;
-    return st;
+    TU_CHECK(ok, "kind %d: every field of fsmc_ctrl_out_t has its documented value", kind);
+    TU_CHECK(sizeof(fsmc_ctrl_out_t) == (sizeof g_fields / sizeof g_fields[0] + 1) *
+                                            sizeof(fsmc_real_t),
+             "the table above lists every field of fsmc_ctrl_out_t");
 }
 
 static void test_kind(int kind, int fuzzy)
@@ -156,7 +209,7 @@ static void test_kind(int kind, int fuzzy)
     fsmc_cascade_t cascade;
     void *obj;
     static fsmc_real_t rep[N][FSMC_REPLAY_N_COLS];
-    static fsmc_sim_ctrl_sig_t first[N];
+    static fsmc_ctrl_out_t first[N];
     int32_t rep_st[N];
     int i, same_rep = 1, same_direct = 1, same_reset = 1, rejected_ok = 1, accepted_ok = 1;
 
@@ -204,10 +257,10 @@ static void test_kind(int kind, int fuzzy)
     }
     }
     for (i = 0; i < N; ++i) {
-        fsmc_sim_ctrl_sig_t d;
+        fsmc_ctrl_out_t d;
         const fsmc_status_t st = step_row(&state, i, &first[i]);
         const fsmc_status_t sd = direct_step(kind, obj, i, &d);
-        const fsmc_sim_ctrl_sig_t *o = &first[i];
+        const fsmc_ctrl_out_t *o = &first[i];
         same_rep = same_rep && (int32_t)st == rep_st[i] && same_real(o->u, rep[i][FSMC_REPLAY_U]) &&
                    same_real(o->s, rep[i][FSMC_REPLAY_S]) &&
                    same_real(o->s_nom, rep[i][FSMC_REPLAY_S_NOM]) &&
@@ -233,7 +286,7 @@ static void test_kind(int kind, int fuzzy)
     /* reset == a fresh init: the same sequence again */
     fsmc_sim_ctrl_reset(&state);
     for (i = 0; i < N; ++i) {
-        fsmc_sim_ctrl_sig_t o;
+        fsmc_ctrl_out_t o;
         const fsmc_status_t st = step_row(&state, i, &o);
         same_reset = same_reset && (int32_t)st == rep_st[i] && sig_same(&o, &first[i]);
     }
@@ -244,7 +297,7 @@ static void test_kind(int kind, int fuzzy)
         int same_skip = 1;
         TU_CHECK(fsmc_sim_ctrl_init(&again, &cfg) == FSMC_OK, "init again");
         for (i = 0; i < 20; ++i) {
-            fsmc_sim_ctrl_sig_t o;
+            fsmc_ctrl_out_t o;
             if (i == 7) {
                 continue;
             }
@@ -260,7 +313,7 @@ static void test_independent_states(void)
 {
     const fsmc_sim_ctrl_cfg_t a_cfg = make_cfg(FSMC_CTRL_SMC, 1);
     const fsmc_sim_ctrl_cfg_t b_cfg = make_cfg(FSMC_CTRL_ISMC, 0);
-    static fsmc_sim_ctrl_sig_t a_alone[N], b_alone[N];
+    static fsmc_ctrl_out_t a_alone[N], b_alone[N];
     fsmc_sim_ctrl_state_t a, b;
     int i, same = 1;
     fsmc_sim_ctrl_init(&a, &a_cfg);
@@ -274,7 +327,7 @@ static void test_independent_states(void)
     fsmc_sim_ctrl_init(&a, &a_cfg);
     fsmc_sim_ctrl_init(&b, &b_cfg);
     for (i = 0; i < N; ++i) {
-        fsmc_sim_ctrl_sig_t oa, ob;
+        fsmc_ctrl_out_t oa, ob;
         (void)step_row(&a, i, &oa);
         (void)step_row(&b, N - 1 - i, &ob);
         same = same && sig_same(&oa, &a_alone[i]) && sig_same(&ob, &b_alone[i]);
@@ -286,7 +339,7 @@ static void test_errors(void)
 {
     fsmc_sim_ctrl_cfg_t cfg = make_cfg(FSMC_CTRL_SMC, 0);
     fsmc_sim_ctrl_state_t state, before;
-    fsmc_sim_ctrl_sig_t o;
+    fsmc_ctrl_out_t o;
     memset(&state, 0x5a, sizeof state);
     memcpy(&before, &state, sizeof state);
     TU_CHECK(fsmc_sim_ctrl_init(0, &cfg) == FSMC_ERR_NULL, "NULL state");
@@ -309,8 +362,12 @@ static void test_errors(void)
     TU_CHECK(memcmp(&state, &before, sizeof state) == 0, "a refused init leaves the state");
     cfg = make_cfg(FSMC_CTRL_SMC, 0);
     TU_CHECK(fsmc_sim_ctrl_init(&state, &cfg) == FSMC_OK, "init");
-    TU_CHECK(fsmc_sim_ctrl_step(0, 0, 0, 0, 0, 0, 0, &o) == FSMC_ERR_NULL, "NULL state step");
-    TU_CHECK(fsmc_sim_ctrl_step(&state, 0, 0, 0, 0, 0, 0, 0) == FSMC_ERR_NULL, "NULL out");
+    {
+        const fsmc_ctrl_in_t in = {0, 0, 0, 0, 0, 0};
+        TU_CHECK(fsmc_sim_ctrl_step(0, &in, &o) == FSMC_ERR_NULL, "NULL state step");
+        TU_CHECK(fsmc_sim_ctrl_step(&state, &in, 0) == FSMC_ERR_NULL, "NULL out");
+        TU_CHECK(fsmc_sim_ctrl_step(&state, 0, &o) == FSMC_ERR_NULL, "NULL in");
+    }
     fsmc_sim_ctrl_reset(0); /* no crash */
 }
 
@@ -320,9 +377,10 @@ static void test_closed_form(void)
 {
     const fsmc_sim_ctrl_cfg_t cfg = make_cfg(FSMC_CTRL_SMC, 0);
     fsmc_sim_ctrl_state_t state;
-    fsmc_sim_ctrl_sig_t o;
+    const fsmc_ctrl_in_t in = {0, 0, 0, FSMC_R(1.0), 0, 0};
+    fsmc_ctrl_out_t o;
     fsmc_sim_ctrl_init(&state, &cfg);
-    TU_CHECK(fsmc_sim_ctrl_step(&state, 0, 0, 0, FSMC_R(1.0), 0, 0, &o) == FSMC_OK, "step");
+    TU_CHECK(fsmc_sim_ctrl_step(&state, &in, &o) == FSMC_OK, "step");
     TU_CLOSE(o.u, 20.0, 4 * TU_EPS, 0.0);
     TU_CLOSE(o.s, -0.2, 4 * TU_EPS, 0.0);
     TU_CHECK(o.v != o.v && o.integral != o.integral, "no baseline signals for the SMC");
@@ -386,6 +444,7 @@ int main(void)
     tu_gain(&g_gain, FSMC_R(0.5), FSMC_R(10.0), FSMC_R(20.0), FSMC_R(30.0));
     for (kind = FSMC_CTRL_SMC; kind <= FSMC_CTRL_CASCADE; ++kind) {
         test_kind(kind, 0);
+        test_documented_values(kind);
     }
     test_kind(FSMC_CTRL_SMC, 1);
     test_independent_states();

@@ -194,7 +194,7 @@ static void test_super_twisting(void)
 {
     fsmc_stsmc_t c;
     fsmc_stsmc_cfg_t g;
-    fsmc_baseline_out_t o;
+    fsmc_ctrl_out_t o;
     memset(&g, 0, sizeof g);
     g.sigma = FSMC_R(1.0);
     g.lam = FSMC_R(0.2);
@@ -204,16 +204,15 @@ static void test_super_twisting(void)
     g.model.c_hat = FSMC_R(250.0);
     g.dt = FSMC_R(0.01);
     TU_CHECK(fsmc_stsmc_init(&c, &g) == FSMC_OK, "stsmc init");
-    TU_CHECK(fsmc_stsmc_step(&c, FSMC_R(0.0), FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.0),
-                             FSMC_R(0.0), &o) == FSMC_OK,
+    TU_CHECK(fsmc_stsmc_step(&c, TU_IN(0, 0, 0, FSMC_R(1.0), 0, 0), &o) == FSMC_OK,
              "stsmc step");
     /* e = -1, s = -0.2: u = 0 + 47.4 sqrt(0.2) (v = 0), then v = -0.22 */
     TU_CLOSE(o.s, -0.2, TOL, 0.0);
     TU_CLOSE(o.u, 47.4 * sqrt(0.2), 1e2 * TU_EPS, 0.0);
     TU_CHECK(o.v == FSMC_R(0.0) && o.nonfinite == FSMC_R(0.0), "v before the update");
     TU_CLOSE(c.v, -0.22, TOL, 0.0);
-    TU_CHECK(fsmc_stsmc_step(&c, (fsmc_real_t)NAN, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.0),
-                             FSMC_R(0.0), &o) == FSMC_ERR_NONFINITE &&
+    TU_CHECK(fsmc_stsmc_step(&c, TU_IN(0, (fsmc_real_t)NAN, 0, FSMC_R(1.0), 0, 0), &o) ==
+                     FSMC_ERR_NONFINITE &&
                  o.u == FSMC_R(0.0) && o.nonfinite == FSMC_R(1.0),
              "non-finite: u = 0");
     TU_CLOSE(c.v, -0.22, TOL, 0.0);
@@ -225,7 +224,7 @@ static void test_integral_smc(void)
 {
     fsmc_ismc_t c;
     fsmc_ismc_cfg_t g;
-    fsmc_baseline_out_t o;
+    fsmc_ctrl_out_t o;
     memset(&g, 0, sizeof g);
     g.sigma = FSMC_R(1.0);
     g.lam = FSMC_R(0.2);
@@ -237,14 +236,14 @@ static void test_integral_smc(void)
     g.switching = FSMC_SW_SAT;
     g.initial = FSMC_ISMC_ZERO_SURFACE;
     TU_CHECK(fsmc_ismc_init(&c, &g) == FSMC_OK, "ismc init");
-    fsmc_ismc_step(&c, FSMC_R(0.0), FSMC_R(0.3), FSMC_R(10.0), FSMC_R(0.0), FSMC_R(0.0), &o);
+    fsmc_ismc_step(&c, TU_IN(0, 0, FSMC_R(0.3), FSMC_R(10.0), 0, 0), &o);
     TU_CLOSE(o.s, 0.0, 0.0, 1e2 * TU_EPS);
     TU_CLOSE(o.s_nom, 0.3 - 2.0, TOL, 0.0);
     TU_CLOSE(o.integral, -(0.3 - 4.0) / 0.04, TOL, 0.0);
     TU_CLOSE(c.integral, o.integral + 0.01 * -10.0, TOL, 0.0);
     g.initial = FSMC_ISMC_ZERO;
     fsmc_ismc_init(&c, &g);
-    fsmc_ismc_step(&c, FSMC_R(0.0), FSMC_R(0.0), FSMC_R(10.0), FSMC_R(0.0), FSMC_R(0.0), &o);
+    fsmc_ismc_step(&c, TU_IN(0, 0, 0, FSMC_R(10.0), 0, 0), &o);
     /* s = -4 -> sat(-400) = -1: u_sw = +k; u_eq = m_hat (0 - (2 lam e_dot + lam^2 e)) = 20 */
     TU_CLOSE(o.u_sw, 20.0, TOL, 0.0);
     TU_CLOSE(o.u_eq, 20.0, TOL, 0.0);
@@ -257,7 +256,7 @@ static void test_cascade(void)
 {
     fsmc_cascade_t c;
     fsmc_cascade_cfg_t g;
-    fsmc_baseline_out_t o;
+    fsmc_ctrl_out_t o;
     memset(&g, 0, sizeof g);
     g.kp_depth = FSMC_R(0.5);
     g.kp_rate = FSMC_R(200.0);
@@ -270,7 +269,7 @@ static void test_cascade(void)
     g.dt = FSMC_R(0.01);
     g.feedforward = 1;
     TU_CHECK(fsmc_cascade_init(&c, &g) == FSMC_OK, "cascade init");
-    fsmc_cascade_step(&c, FSMC_R(0.0), FSMC_R(0.0), FSMC_R(10.0), FSMC_R(0.0), FSMC_R(0.0), &o);
+    fsmc_cascade_step(&c, TU_IN(0, 0, 0, FSMC_R(10.0), 0, 0), &o);
     /* w_d clamped to 0.5; u_ff = 250 * 0.25 = 62.5; u_raw = 100 + 62.5 > 50 with e_w > 0 */
     TU_CHECK(o.w_d == FSMC_R(0.5), "rate demand clamped");
     TU_CLOSE(o.u_ff, 62.5, TOL, 0.0);
@@ -278,7 +277,7 @@ static void test_cascade(void)
     TU_CHECK(c.integral == FSMC_R(0.0), "anti-windup: integrator frozen");
     TU_CLOSE(o.s, 0.0 - 0.5 * 10.0, TOL, 0.0);
     TU_CLOSE(o.s_nom, 0.0 - 0.2 * 10.0, TOL, 0.0);
-    fsmc_cascade_step(&c, FSMC_R(9.9), FSMC_R(0.0), FSMC_R(10.0), FSMC_R(0.0), FSMC_R(0.0), &o);
+    fsmc_cascade_step(&c, TU_IN(0, FSMC_R(9.9), 0, FSMC_R(10.0), 0, 0), &o);
     TU_CLOSE(c.integral, 0.05 * 0.01, 1e3 * TU_EPS, 0.0);
     g.ki_rate = FSMC_R(-1.0);
     TU_CHECK(fsmc_cascade_init(&c, &g) == FSMC_ERR_CONFIG, "ki < 0 rejected");

@@ -16,14 +16,14 @@ static fsmc_smc_cfg_t paper_cfg(void)
 static void test_control_law(void)
 {
     fsmc_smc_t c;
-    fsmc_smc_out_t o;
+    fsmc_ctrl_out_t o;
     fsmc_smc_cfg_t cfg = paper_cfg();
     const fsmc_real_t z = FSMC_R(1.5), w = FSMC_R(0.3), zd = FSMC_R(4.0), zdd = FSMC_R(0.1),
                       zddd = FSMC_R(-0.02);
     double e, ed, s, ueq, usw;
     cfg.model.d_hat = FSMC_R(3.0);
     TU_CHECK(fsmc_smc_init(&c, &cfg) == FSMC_OK, "init");
-    TU_CHECK(fsmc_smc_step(&c, FSMC_R(0.0), z, w, zd, zdd, zddd, &o) == FSMC_OK, "step");
+    TU_CHECK(fsmc_smc_step(&c, TU_IN(0, z, w, zd, zdd, zddd), &o) == FSMC_OK, "step");
     e = (double)z - (double)zd;
     ed = (double)w - (double)zdd;
     s = ed + 0.2 * e;
@@ -60,12 +60,12 @@ static void test_sigma_invariance(void)
         cfg.sigma = FSMC_R(-1.0);
         fsmc_smc_init(&b, &cfg);
         for (n = 0; n < 1000; ++n) {
-            fsmc_smc_out_t oa, ob;
+            fsmc_ctrl_out_t oa, ob;
             const fsmc_real_t z = (fsmc_real_t)(20.0 * tu_rand(&seed) - 10.0);
             const fsmc_real_t w = (fsmc_real_t)(2.0 * tu_rand(&seed) - 1.0);
             const fsmc_real_t zd = (fsmc_real_t)(20.0 * tu_rand(&seed) - 10.0);
-            fsmc_smc_step(&a, FSMC_R(0.0), z, w, zd, FSMC_R(0.1), FSMC_R(0.0), &oa);
-            fsmc_smc_step(&b, FSMC_R(0.0), z, w, zd, FSMC_R(0.1), FSMC_R(0.0), &ob);
+            fsmc_smc_step(&a, TU_IN(0, z, w, zd, FSMC_R(0.1), 0), &oa);
+            fsmc_smc_step(&b, TU_IN(0, z, w, zd, FSMC_R(0.1), 0), &ob);
             if (!(oa.u == ob.u && oa.s == -ob.s)) {
                 ok = 0;
             }
@@ -77,7 +77,7 @@ static void test_sigma_invariance(void)
 static void test_tuners_and_gating(void)
 {
     fsmc_smc_t c;
-    fsmc_smc_out_t o;
+    fsmc_ctrl_out_t o;
     fsmc_smc_cfg_t cfg = paper_cfg();
     fsmc_real_t x[2];
     cfg.slope = &g_slope;
@@ -87,8 +87,7 @@ static void test_tuners_and_gating(void)
     TU_CHECK(fsmc_smc_init(&c, &cfg) == FSMC_OK, "init with 3 tuners");
 
     /* e = 1 - 3 = -2 (clamped), e_dot = -0.1: third quadrant -> gate open */
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(-0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o);
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(-0.1), FSMC_R(3.0), 0, 0), &o);
     x[0] = FSMC_R(-2.0);
     x[1] = FSMC_R(-0.1);
     TU_SAME(o.lam, fsmc_fis_eval(&g_slope, x));
@@ -98,39 +97,34 @@ static void test_tuners_and_gating(void)
     TU_SAME(o.k, fsmc_fis_eval(&g_gain, &o.s));
     TU_CHECK(o.gamma != FSMC_R(0.0), "gamma active in quadrant 3");
     /* second quadrant (e < 0, e_dot > 0): gate closed */
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o);
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &o);
     TU_SAME(o.gamma, FSMC_R(0.0));
 
     /* INITIAL: decided by the first step, then held; reset forgets */
     cfg.gating = FSMC_GATE_INITIAL;
     fsmc_smc_init(&c, &cfg);
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o); /* quadrant 2 first -> closed for the run */
+    /* quadrant 2 first -> closed for the run */
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &o);
     TU_SAME(o.gamma, FSMC_R(0.0));
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(-0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o);
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(-0.1), FSMC_R(3.0), 0, 0), &o);
     TU_SAME(o.gamma, FSMC_R(0.0));
     fsmc_smc_reset(&c);
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(-0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o); /* quadrant 3 first -> open for the run */
+    /* quadrant 3 first -> open for the run */
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(-0.1), FSMC_R(3.0), 0, 0), &o);
     TU_CHECK(o.gamma != FSMC_R(0.0), "initial gate open");
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o);
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &o);
     x[1] = FSMC_R(0.1);
     TU_SAME(o.gamma, fsmc_fis_eval(&g_intercept, x));
 
     cfg.gating = FSMC_GATE_ALWAYS;
     fsmc_smc_init(&c, &cfg);
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o);
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &o);
     TU_SAME(o.gamma, fsmc_fis_eval(&g_intercept, x));
 
     /* sigma = -1 feeds the tuners e = z_d - z */
     cfg.sigma = FSMC_R(-1.0);
     fsmc_smc_init(&c, &cfg);
-    fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &o);
+    fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &o);
     x[0] = FSMC_R(2.0);
     x[1] = FSMC_R(-0.1);
     TU_SAME(o.lam, fsmc_fis_eval(&g_slope, x));
@@ -181,7 +175,7 @@ static void test_nonfinite(void)
     for (arg = 0; arg < 6; ++arg) {
         for (b = 0; b < 2; ++b) {
             fsmc_smc_t c, fresh;
-            fsmc_smc_out_t o, of;
+            fsmc_ctrl_out_t o, of;
             fsmc_real_t v[6];
             fsmc_status_t st;
             v[0] = FSMC_R(0.0);
@@ -193,15 +187,13 @@ static void test_nonfinite(void)
             v[arg] = (b == 0 || arg == 0) ? bad[b] : -bad[b];
             fsmc_smc_init(&c, &cfg);
             fsmc_smc_init(&fresh, &cfg);
-            st = fsmc_smc_step(&c, v[0], v[1], v[2], v[3], v[4], v[5], &o);
+            st = fsmc_smc_step(&c, TU_IN(v[0], v[1], v[2], v[3], v[4], v[5]), &o);
             TU_CHECK(st == FSMC_ERR_NONFINITE, "status for arg %d", arg);
             TU_SAME(o.u, FSMC_R(0.0));
             TU_CHECK(isfinite(o.u_eq) && isfinite(o.u_sw), "finite command parts");
             /* then quadrant 2 (gate closed if latched now) vs fresh */
-            fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), FSMC_R(0.0),
-                          FSMC_R(0.0), &o);
-            fsmc_smc_step(&fresh, FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0),
-                          FSMC_R(0.0), FSMC_R(0.0), &of);
+            fsmc_smc_step(&c, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &o);
+            fsmc_smc_step(&fresh, TU_IN(0, FSMC_R(1.0), FSMC_R(0.1), FSMC_R(3.0), 0, 0), &of);
             TU_CHECK(c.started == fresh.started && c.gate_latched == fresh.gate_latched &&
                          o.u == of.u,
                      "state unchanged by arg %d", arg);
@@ -209,19 +201,18 @@ static void test_nonfinite(void)
     }
     {   /* a finite input whose command overflows is also caught */
         fsmc_smc_t c;
-        fsmc_smc_out_t o;
+        fsmc_ctrl_out_t o;
 #ifdef FSMC_USE_FLOAT
         const fsmc_real_t w_big = FSMC_R(1e30); /* m/s: c w|w| overflows */
 #else
         const fsmc_real_t w_big = 1e200;
 #endif
         fsmc_smc_init(&c, &cfg);
-        TU_CHECK(fsmc_smc_step(&c, FSMC_R(0.0), FSMC_R(0.0), w_big, FSMC_R(0.0),
-                               FSMC_R(0.0), FSMC_R(0.0), &o) == FSMC_ERR_NONFINITE,
+        TU_CHECK(fsmc_smc_step(&c, TU_IN(0, 0, w_big, 0, 0, 0), &o) == FSMC_ERR_NONFINITE,
                  "overflowing command rejected");
         TU_SAME(o.u, FSMC_R(0.0));
     }
-    TU_CHECK(fsmc_smc_step(0, 0, 0, 0, 0, 0, 0, 0) == FSMC_ERR_NULL, "NULL step");
+    TU_CHECK(fsmc_smc_step(0, TU_IN(0, 0, 0, 0, 0, 0), 0) == FSMC_ERR_NULL, "NULL step");
 }
 
 /* Run one closed loop with traces of s and e; returns n_valid. */
@@ -325,7 +316,7 @@ static void test_pid(void)
 {
     fsmc_pid_t p;
     fsmc_pid_cfg_t cfg;
-    fsmc_real_t u;
+    fsmc_ctrl_out_t o;
     cfg.kp = FSMC_R(10.0);
     cfg.ki = FSMC_R(2.0);
     cfg.kd = FSMC_R(5.0);
@@ -333,28 +324,26 @@ static void test_pid(void)
     cfg.dt = FSMC_R(0.1);
     TU_CHECK(fsmc_pid_init(&p, &cfg) == FSMC_OK, "pid init");
     /* e_p = 1: u = 10 - 5 (0.2 - 0) = 9, inside the limits -> integrate */
-    fsmc_pid_step(&p, FSMC_R(0.0), FSMC_R(0.0), FSMC_R(0.2), FSMC_R(1.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &u);
-    TU_CLOSE(u, 9.0, 8.0 * TU_EPS, 0.0);
+    fsmc_pid_step(&p, TU_IN(0, 0, FSMC_R(0.2), FSMC_R(1.0), 0, 0), &o);
+    TU_CLOSE(o.u, 9.0, 8.0 * TU_EPS, 0.0);
     TU_CLOSE(p.integral, 0.1, 8.0 * TU_EPS, 0.0);
-    fsmc_pid_step(&p, FSMC_R(0.1), FSMC_R(0.0), FSMC_R(0.0), FSMC_R(1.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &u);
-    TU_CLOSE(u, 10.0 + 2.0 * 0.1, 8.0 * TU_EPS, 0.0);
+    TU_SAME(o.integral, p.integral); /* the integrator after its update */
+    TU_CHECK(o.s != o.s && o.u_eq != o.u_eq && o.nonfinite == FSMC_R(0.0), "pid: no surface");
+    fsmc_pid_step(&p, TU_IN(FSMC_R(0.1), 0, 0, FSMC_R(1.0), 0, 0), &o);
+    TU_CLOSE(o.u, 10.0 + 2.0 * 0.1, 8.0 * TU_EPS, 0.0);
     /* saturated, error drives further out -> no integration, output clamped */
-    fsmc_pid_step(&p, FSMC_R(0.2), FSMC_R(0.0), FSMC_R(0.0), FSMC_R(10.0), FSMC_R(0.0),
-                  FSMC_R(0.0), &u);
-    TU_SAME(u, FSMC_R(50.0));
+    fsmc_pid_step(&p, TU_IN(FSMC_R(0.2), 0, 0, FSMC_R(10.0), 0, 0), &o);
+    TU_SAME(o.u, FSMC_R(50.0));
     TU_CLOSE(p.integral, 0.2, 8.0 * TU_EPS, 0.0);
     /* saturated above but the error is negative: drives back -> integrate */
     p.integral = FSMC_R(100.0);
-    fsmc_pid_step(&p, FSMC_R(0.3), FSMC_R(1.0), FSMC_R(0.0), FSMC_R(0.5), FSMC_R(0.0),
-                  FSMC_R(0.0), &u);
-    TU_SAME(u, FSMC_R(50.0));
+    fsmc_pid_step(&p, TU_IN(FSMC_R(0.3), FSMC_R(1.0), 0, FSMC_R(0.5), 0, 0), &o);
+    TU_SAME(o.u, FSMC_R(50.0));
     TU_CLOSE(p.integral, 100.0 - 0.05, 8.0 * TU_EPS, 0.0);
-    TU_CHECK(fsmc_pid_step(&p, FSMC_R(0.0), (fsmc_real_t)NAN, FSMC_R(0.0), FSMC_R(0.0),
-                           FSMC_R(0.0), FSMC_R(0.0), &u) == FSMC_ERR_NONFINITE,
+    TU_CHECK(fsmc_pid_step(&p, TU_IN(0, (fsmc_real_t)NAN, 0, 0, 0, 0), &o) == FSMC_ERR_NONFINITE,
              "pid nonfinite");
-    TU_SAME(u, FSMC_R(0.0));
+    TU_SAME(o.u, FSMC_R(0.0));
+    TU_CHECK(o.integral != o.integral && o.nonfinite == FSMC_R(1.0), "pid: rejected step");
     TU_CLOSE(p.integral, 100.0 - 0.05, 8.0 * TU_EPS, 0.0);
     fsmc_pid_reset(&p);
     TU_SAME(p.integral, FSMC_R(0.0));

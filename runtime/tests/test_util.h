@@ -13,6 +13,11 @@
 #include "fsmc/fsmc.h"
 #include "fsmc/sim.h"
 
+/* A pointer to the inputs of one controller step (fsmc/ctrl.h): time [s], depth [m], heave rate
+ * [m/s], reference depth [m], rate [m/s] and acceleration [m/s^2] (a C99 compound literal). */
+#define TU_IN(t, z, w, z_d, zd_dot, zd_ddot) \
+    (&(const fsmc_ctrl_in_t){(t), (z), (w), (z_d), (zd_dot), (zd_ddot)})
+
 static int tu_passed = 0;
 static int tu_failed = 0;
 

@@ -67,8 +67,9 @@ static void replay_controllers(void)
         for (k = 0; k < GV_N_STEPS; ++k) {
             const fsmc_real_t *in = gv_step_in + 6 * k;
             const fsmc_real_t *ex = gv_ctrl_out[c] + 6 * k;
-            fsmc_smc_out_t out;
-            fsmc_status_t st = fsmc_smc_step(&ctrl, in[0], in[1], in[2], in[3], in[4], in[5], &out);
+            fsmc_ctrl_out_t out;
+            fsmc_status_t st =
+                fsmc_smc_step(&ctrl, TU_IN(in[0], in[1], in[2], in[3], in[4], in[5]), &out);
             TU_CHECK(st == FSMC_OK, "controller %d step %d status %d", c, k, (int)st);
             TU_CLOSE(out.u, ex[0], GV_RTOL, GV_ATOL_SCALE * scale[0] + 1e-300);
             TU_CLOSE(out.s, ex[1], GV_RTOL, GV_ATOL_SCALE * scale[1] + 1e-300);
@@ -103,9 +104,10 @@ static void replay_smc_group(const char *what, const fsmc_real_t *in, const int 
             TU_CHECK(fsmc_smc_init(&ctrl, gv_ctrl[c]) == FSMC_OK, "controller %d", c);
             for (i = 0; i < len[q]; ++i, ++k) {
                 const fsmc_real_t *a = in + 6 * k;
-                fsmc_smc_out_t o;
+                fsmc_ctrl_out_t o;
                 fsmc_real_t got[8];
-                const fsmc_status_t st = fsmc_smc_step(&ctrl, a[0], a[1], a[2], a[3], a[4], a[5], &o);
+                const fsmc_status_t st =
+                    fsmc_smc_step(&ctrl, TU_IN(a[0], a[1], a[2], a[3], a[4], a[5]), &o);
                 got[0] = o.u;
                 got[1] = o.s;
                 got[2] = o.s_nom;
@@ -153,24 +155,24 @@ static fsmc_status_t bl_init(bl_obj *o, const fsmc_sim_ctrl_cfg_t *cfg)
 
 static fsmc_status_t bl_step(bl_obj *o, int32_t kind, const fsmc_real_t *a, fsmc_real_t got[12])
 {
-    fsmc_baseline_out_t b;
+    const fsmc_ctrl_in_t *in = TU_IN(a[0], a[1], a[2], a[3], a[4], a[5]);
+    fsmc_ctrl_out_t b;
     fsmc_status_t st;
-    /* the baselines take no t: the simulator rejects a non-finite t by passing z = NaN */
-    const fsmc_real_t z = isfinite(a[0]) ? a[1] : (fsmc_real_t)NAN;
     int j;
-    if (kind == FSMC_CTRL_PID) {
-        st = fsmc_pid_step(&o->pid, a[0], a[1], a[2], a[3], a[4], a[5], &got[0]);
+    if (kind == FSMC_CTRL_PID) { /* the vectors hold the PID's command only */
+        st = fsmc_pid_step(&o->pid, in, &b);
+        got[0] = b.u;
         for (j = 1; j < 12; ++j) {
             got[j] = (fsmc_real_t)NAN;
         }
         return st;
     }
     if (kind == FSMC_CTRL_STSMC) {
-        st = fsmc_stsmc_step(&o->st, z, a[2], a[3], a[4], a[5], &b);
+        st = fsmc_stsmc_step(&o->st, in, &b);
     } else if (kind == FSMC_CTRL_ISMC) {
-        st = fsmc_ismc_step(&o->ismc, z, a[2], a[3], a[4], a[5], &b);
+        st = fsmc_ismc_step(&o->ismc, in, &b);
     } else {
-        st = fsmc_cascade_step(&o->cas, z, a[2], a[3], a[4], a[5], &b);
+        st = fsmc_cascade_step(&o->cas, in, &b);
     }
     got[0] = b.u;
     got[1] = b.s;

@@ -144,30 +144,15 @@ def main_c(sc: Scenario, name: str, is_pid: bool, noise_mode: NoiseMode) -> str:
         )
     else:
         noise_note = "The scenario has no disturbance noise (sigma = 0)."
-    if is_pid:
-        ctrl_decl = "    fsmc_pid_t ctrl;\n    fsmc_real_t u;\n"
-        ctrl_init = (
-            f"    if (fsmc_pid_init(&ctrl, &{name}_pid_cfg) != FSMC_OK) {{\n"
-            f'        fprintf(stderr, "main_{name}: {name}_pid_cfg rejected by fsmc_pid_init\\n");\n'
-            "        return 2;\n    }\n"
-        )
-        ctrl_step = (
-            "        (void)fsmc_pid_step(&ctrl, t_k, x[0], x[1], z_d, zd_dot, zd_ddot, &u);\n"
-            "        out.u = u; /* PID: no surface, slope, intercept or gain */\n"
-            "        out.s = out.lam = out.gamma = out.k = (fsmc_real_t)NAN;\n"
-        )
-        out_decl = "    fsmc_smc_out_t out;\n"
-    else:
-        ctrl_decl = "    fsmc_smc_t ctrl;\n"
-        ctrl_init = (
-            f"    if (fsmc_smc_init(&ctrl, &{name}_smc_cfg) != FSMC_OK) {{\n"
-            f'        fprintf(stderr, "main_{name}: {name}_smc_cfg rejected by fsmc_smc_init\\n");\n'
-            "        return 2;\n    }\n"
-        )
-        ctrl_step = (
-            "        (void)fsmc_smc_step(&ctrl, t_k, x[0], x[1], z_d, zd_dot, zd_ddot, &out);\n"
-        )
-        out_decl = "    fsmc_smc_out_t out;\n"
+    kind = "pid" if is_pid else "smc"
+    ctrl_decl = f"    fsmc_{kind}_t ctrl;\n    fsmc_ctrl_in_t in;\n    fsmc_ctrl_out_t out;\n"
+    ctrl_init = (
+        f"    if (fsmc_{kind}_init(&ctrl, &{name}_{kind}_cfg) != FSMC_OK) {{\n"
+        f'        fprintf(stderr, "main_{name}: {name}_{kind}_cfg rejected by fsmc_{kind}_init\\n");\n'
+        "        return 2;\n    }\n"
+    )
+    # the one step interface of every kind (fsmc/ctrl.h); a PID's s, lam, gamma, k are NaN
+    ctrl_step = f"        (void)fsmc_{kind}_step(&ctrl, &in, &out);\n"
     return f"""/*
  * main_{name}.c - closed-loop demo of the exported controller {name} (host only).
  * {provenance(sc)}
@@ -245,7 +230,7 @@ int main(int argc, char **argv)
     const fsmc_real_t *noise = {noise_ptr};
     long n = demo_n_steps, k, i;
     fsmc_actuator_t act;
-{ctrl_decl}{out_decl}    fsmc_real_t x[3];
+{ctrl_decl}    fsmc_real_t x[3];
     (void)demo_n_noise;
     if (argc > 1) {{
         const long m = atol(argv[1]);
@@ -261,8 +246,11 @@ int main(int argc, char **argv)
     printf("t,z,w,u,s,lam,gamma,k\\n");
     for (k = 0; k < n; ++k) {{
         const fsmc_real_t t_k = (fsmc_real_t)k * dt;
-        fsmc_real_t z_d, zd_dot, zd_ddot, u_s, u_t;
-        fsmc_ref_eval(&demo_ref, t_k, &z_d, &zd_dot, &zd_ddot);
+        fsmc_real_t u_s, u_t;
+        in.t = t_k;
+        in.z = x[0];
+        in.w = x[1];
+        fsmc_ref_eval(&demo_ref, t_k, &in.z_d, &in.zd_dot, &in.zd_ddot);
 {ctrl_step}        u_s = fsmc_actuator_step(&act, out.u, dt); /* rate limit, saturation */
         u_t = u_s; /* produced thrust: dead-band, then the map */
         if (demo_deadband > FSMC_R(0.0)) {{

@@ -211,11 +211,11 @@ TWO_MAIN = r"""
 int main(void)
 {
     fsmc_smc_t a, b;
-    fsmc_smc_out_t oa, ob;
+    const fsmc_ctrl_in_t in = {0.0, 1.0, 0.1, 10.0, 0.0, 0.0};
+    fsmc_ctrl_out_t oa, ob;
     if (fsmc_smc_init(&a, &left_smc_cfg) != FSMC_OK || fsmc_smc_init(&b, &right_smc_cfg) != FSMC_OK)
         return 2;
-    if (fsmc_smc_step(&a, 0.0, 1.0, 0.1, 10.0, 0.0, 0.0, &oa) != FSMC_OK ||
-        fsmc_smc_step(&b, 0.0, 1.0, 0.1, 10.0, 0.0, 0.0, &ob) != FSMC_OK)
+    if (fsmc_smc_step(&a, &in, &oa) != FSMC_OK || fsmc_smc_step(&b, &in, &ob) != FSMC_OK)
         return 3;
     printf("%.17g %.17g %.17g %.17g\n", oa.u, ob.u, (double)left_dt, (double)right_dt);
     return 0;

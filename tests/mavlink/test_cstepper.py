@@ -220,6 +220,6 @@ def test_declarations_without_the_incremental_controller_are_refused(tmp_path: P
     text = (clib.path.parent / CDEF_NAME).read_text()
     lib = tmp_path / clib.path.name
     shutil.copy(clib.path, lib)
-    (tmp_path / CDEF_NAME).write_text(text.replace("fsmc_sim_ctrl_sig_t", "fsmc_old_sig_t"))
-    with pytest.raises(CBackendUnavailable, match="fsmc_sim_ctrl_sig_t: not declared"):
+    (tmp_path / CDEF_NAME).write_text(text.replace("fsmc_ctrl_out_t", "fsmc_old_out_t"))
+    with pytest.raises(CBackendUnavailable, match="fsmc_ctrl_out_t: not declared"):
         CLib(lib)

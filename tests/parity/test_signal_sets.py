@@ -1,11 +1,13 @@
 """The signals of each controller and estimator kind are stated once, by the C runtime
 (``fsmc_sim_ctrl_signals``, ``fsmc_sim_est_signals``, ``fsmc_sim_signal_name`` in
 ``runtime/src/sim_signals.c``): the Python reference logs exactly those, ``fsmc_sim_batch`` fills
-exactly those, and the two backends' results carry the same signal names.
+exactly those, the two backends' results carry the same signal names, and every kind's one
+output struct ``fsmc_ctrl_out_t`` holds exactly them (NaN where the kind has none).
 """
 
 from __future__ import annotations
 
+import inspect
 import typing
 
 import numpy as np
@@ -15,6 +17,8 @@ import fuzzysmc
 from fuzzysmc import cbackend
 from fuzzysmc.build import build_controller, build_estimator
 from fuzzysmc.estimators import EstimatorKind
+from fuzzysmc.native import ControllerState
+from fuzzysmc.native.layout import leaf_fields
 from fuzzysmc.plan import run_spec
 from fuzzysmc.reference import RefSample
 from fuzzysmc.scenario import ControllerKind, Scenario
@@ -136,3 +140,43 @@ def test_both_backends_return_the_same_signal_names(kind: str, est_kind: str) ->
     assert list(py.signals) == list(c.signals)  # and in the same order (output columns)
     for name in py.signals:  # and the same values (the parity tests hold the tolerance)
         np.testing.assert_allclose(c.signals[name], py.signals[name], rtol=1e-9, atol=1e-12)
+
+
+def test_controller_output_struct_is_what_python_reads() -> None:
+    """``fsmc_ctrl_out_t`` (``fsmc/ctrl.h``), every kind's one output struct, holds the command
+    ``u`` and exactly the union of the kinds' controller signals, which the binding names its
+    step's signals from (``leaf_fields`` of the header, no list of its own); ``fsmc_ctrl_in_t``
+    holds the parameters of :meth:`ControllerState.step`, in their order."""
+    clib = cbackend.require()
+    out_fields = tuple(leaf_fields(clib.ffi, "fsmc_ctrl_out_t"))
+    read = {c for rows in clib.ctrl_signals.values() for _, c in rows}
+    assert set(out_fields) == {"u"} | read, set(out_fields) ^ ({"u"} | read)
+    assert out_fields[0] == "u" and len(out_fields) == len(set(out_fields))
+    sc = _scenario("smc")
+    state = ControllerState(
+        cbackend.controller_config(sc.controller, sc.simulation.timing.dt),
+        sc.simulation.timing.dt,
+        clib,
+    )
+    assert state.signal_names == out_fields
+    params = tuple(inspect.signature(state.step).parameters)
+    assert state.input_names == params == tuple(leaf_fields(clib.ffi, "fsmc_ctrl_in_t"))
+
+
+@pytest.mark.parametrize("kind", CONTROLLER_KINDS)
+def test_incremental_step_writes_the_documented_values(kind: str) -> None:
+    """One step of each kind through ``fsmc_sim_ctrl_step``: the kind's declared signals and
+    ``u`` are finite, every other field of ``fsmc_ctrl_out_t`` is NaN, ``nonfinite`` 0; a
+    rejected step (NaN depth) commands 0 with ``nonfinite`` 1 (``fsmc/ctrl.h``)."""
+    clib = cbackend.require()
+    sc = _scenario(kind)
+    dt = sc.simulation.timing.dt
+    state = ControllerState(cbackend.controller_config(sc.controller, dt), dt, clib)
+    declared = {c for _, c in clib.ctrl_signals[_c_kind(kind)]} | {"u"}
+    signals, code = state.step(0.0, 0.5, 0.1, 10.0, 0.0, 0.0)
+    assert code == clib.enums["fsmc_status_t"]["ok"] and signals["nonfinite"] == 0.0
+    for name, value in signals.items():
+        assert np.isfinite(value) == (name in declared), f"{kind}: {name} = {value}"
+    signals, code = state.step(dt, float("nan"), 0.1, 10.0, 0.0, 0.0)
+    assert code == clib.enums["fsmc_status_t"]["err_nonfinite"]
+    assert signals["u"] == 0.0 and signals["nonfinite"] == 1.0

@@ -4,16 +4,15 @@
  * Vehicle library fsmc: no allocation, no stdio, no globals; the caller owns every struct.
  * Same operations, in the same floating-point order, as fuzzysmc.control.baselines.
  *
- * Shared: e = sigma (z - z_d), e_dot = sigma (w - zd_dot). A step whose inputs (z, w, z_d,
- * zd_dot, zd_ddot) or raw command (u, or u_raw before the cascaded clamp) are not all finite is
- * rejected (docs/architecture.md, "Non-finite values"): out->u = 0 (and u_eq = u_sw = 0 for the
- * super-twisting and integral SMC), every other signal NaN, out->nonfinite = 1, no state change
- * (the integral SMC initialises its integral at the first accepted step), and the step returns
- * FSMC_ERR_NONFINITE.
+ * Shared: e = sigma (z - z_d), e_dot = sigma (w - zd_dot). The step interface, the signals of
+ * fsmc_ctrl_out_t and the rejection of a non-finite step are those of fsmc/ctrl.h (u = 0, and
+ * u_eq = u_sw = 0 for the super-twisting and integral SMC; the integral SMC initialises its
+ * integral at the first accepted step).
  */
 #ifndef FSMC_BASELINES_H
 #define FSMC_BASELINES_H
 
+#include "fsmc/ctrl.h"
 #include "fsmc/nominal.h"
 #include "fsmc/smc.h"
 #include "fsmc/types.h"
@@ -21,23 +20,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Signals of one step (NaN where a signal does not apply to the controller). */
-typedef struct {
-    fsmc_real_t u;         /* N, command */
-    fsmc_real_t s;         /* m/s, the controller's own sliding variable */
-    fsmc_real_t s_nom;     /* m/s, e_dot + lam e (cascaded: (w - zd_dot) - lam (z_d - z)) */
-    fsmc_real_t lam;       /* 1/s */
-    fsmc_real_t gamma;     /* m/s */
-    fsmc_real_t k;         /* N */
-    fsmc_real_t u_eq;      /* N */
-    fsmc_real_t u_sw;      /* N */
-    fsmc_real_t v;         /* N, super-twisting integral term (before the update) */
-    fsmc_real_t integral;  /* integral_smc: m s; cascaded: m (before the update) */
-    fsmc_real_t w_d;       /* m/s, cascaded rate demand */
-    fsmc_real_t u_ff;      /* N, cascaded feed-forward */
-    fsmc_real_t nonfinite; /* 1 when the step was rejected (non-finite input/command), else 0 */
-} fsmc_baseline_out_t;
 
 /* ---------------------------------------------------------------- super-twisting SMC */
 /* s = e_dot + lam e; u_eq = c_hat w|w| + d_hat + m_hat (zd_ddot - (sigma lam) e_dot);
@@ -58,8 +40,8 @@ typedef struct {
 
 fsmc_status_t fsmc_stsmc_init(fsmc_stsmc_t *obj, const fsmc_stsmc_cfg_t *cfg);
 void fsmc_stsmc_reset(fsmc_stsmc_t *obj);
-fsmc_status_t fsmc_stsmc_step(fsmc_stsmc_t *obj, fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d,
-                              fsmc_real_t zd_dot, fsmc_real_t zd_ddot, fsmc_baseline_out_t *out);
+/* Signals: u, s = s_nom, lam, gamma = 0, k = k1, u_eq, u_sw, v (before its update). */
+fsmc_status_t fsmc_stsmc_step(fsmc_stsmc_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out);
 
 /* ---------------------------------------------------------------- integral SMC */
 /* L2 = lam lam; first step: I = -(e_dot + (2 lam) e) / L2 (initial = 0) or 0 (initial = 1);
@@ -87,8 +69,9 @@ typedef struct {
 
 fsmc_status_t fsmc_ismc_init(fsmc_ismc_t *obj, const fsmc_ismc_cfg_t *cfg);
 void fsmc_ismc_reset(fsmc_ismc_t *obj);
-fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, fsmc_real_t z, fsmc_real_t w, fsmc_real_t z_d,
-                             fsmc_real_t zd_dot, fsmc_real_t zd_ddot, fsmc_baseline_out_t *out);
+/* Signals: u, s, s_nom = e_dot + lam e, lam, gamma, k, u_eq, u_sw, integral (I before its
+ * update). */
+fsmc_status_t fsmc_ismc_step(fsmc_ismc_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out);
 
 /* ---------------------------------------------------------------- cascaded depth hold */
 /* e_p = z_d - z; w_d = min(max(kp_depth e_p + zd_dot, -rate_max), rate_max); e_w = w_d - w;
@@ -115,9 +98,9 @@ typedef struct {
 
 fsmc_status_t fsmc_cascade_init(fsmc_cascade_t *obj, const fsmc_cascade_cfg_t *cfg);
 void fsmc_cascade_reset(fsmc_cascade_t *obj);
-fsmc_status_t fsmc_cascade_step(fsmc_cascade_t *obj, fsmc_real_t z, fsmc_real_t w,
-                                fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
-                                fsmc_baseline_out_t *out);
+/* Signals: u, s, s_nom, w_d, integral (I before its update), u_ff. */
+fsmc_status_t fsmc_cascade_step(fsmc_cascade_t *obj, const fsmc_ctrl_in_t *in,
+                                fsmc_ctrl_out_t *out);
 
 #ifdef __cplusplus
 }

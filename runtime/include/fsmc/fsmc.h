@@ -1,13 +1,14 @@
 /*
- * fsmc/fsmc.h - umbrella header of the controller library (fsmc): FIS, nominal model, surface,
- * SMC, PID,
- * estimators and the baseline controllers. The host-only simulation
+ * fsmc/fsmc.h - umbrella header of the controller library (fsmc): the step interface of every
+ * controller (fsmc/ctrl.h), FIS, nominal model, surface, SMC, PID, estimators and the baseline
+ * controllers. The host-only simulation
  * (fsmc/sim.h, library fsmc_sim) is not included: a vehicle never needs it.
  */
 #ifndef FSMC_FSMC_H
 #define FSMC_FSMC_H
 
 #include "fsmc/types.h"
+#include "fsmc/ctrl.h"
 #include "fsmc/fis.h"
 #include "fsmc/nominal.h"
 #include "fsmc/surface.h"

@@ -12,6 +12,7 @@
 #ifndef FSMC_PID_H
 #define FSMC_PID_H
 
+#include "fsmc/ctrl.h"
 #include "fsmc/types.h"
 
 #ifdef __cplusplus
@@ -34,11 +35,11 @@ typedef struct {
 fsmc_status_t fsmc_pid_init(fsmc_pid_t *obj, const fsmc_pid_cfg_t *cfg);
 void fsmc_pid_reset(fsmc_pid_t *obj);
 
-/* One step; *u receives the command [N]. A non-finite input or u_raw rejects the step
- * (docs/architecture.md, "Non-finite values"): *u = 0, state unchanged, FSMC_ERR_NONFINITE. */
-fsmc_status_t fsmc_pid_step(fsmc_pid_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_real_t w,
-                            fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
-                            fsmc_real_t *u);
+/* One step (fsmc/ctrl.h): out->u the command [N], out->integral the integrator I after its
+ * update [m s], every other signal NaN (the PID has no surface), out->nonfinite = 0. A non-finite
+ * input or u_raw rejects the step (docs/architecture.md, "Non-finite values"): out->u = 0, every
+ * other signal NaN, out->nonfinite = 1, state unchanged, FSMC_ERR_NONFINITE. */
+fsmc_status_t fsmc_pid_step(fsmc_pid_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,7 @@
 #define FSMC_SIM_BATCH_H
 
 #include "fsmc/baselines.h"
+#include "fsmc/ctrl.h"
 #include "fsmc/estimators.h"
 #include "fsmc/pid.h"
 #include "fsmc/sim_metrics.h"
@@ -269,25 +270,6 @@ int64_t fsmc_sim_abi_fields(const fsmc_abi_field_t **rows);
  * nothing allocates, nothing is global, and distinct states may be stepped from distinct threads.
  */
 
-/* Every signal of one controller step (NaN for the signals its kind does not have; the PID has
- * none but u and nonfinite). A rejected step (docs/architecture.md, "Non-finite values") has
- * u = 0 and nonfinite = 1. */
-typedef struct {
-    fsmc_real_t u;         /* N, command */
-    fsmc_real_t s;         /* m/s, own surface */
-    fsmc_real_t s_nom;     /* m/s, nominal surface */
-    fsmc_real_t lam;       /* 1/s */
-    fsmc_real_t gamma;     /* m/s */
-    fsmc_real_t k;         /* N */
-    fsmc_real_t u_eq;      /* N */
-    fsmc_real_t u_sw;      /* N */
-    fsmc_real_t v;         /* N, super-twisting integral term */
-    fsmc_real_t integral;  /* integral SMC (m s) / cascaded (m) integrator */
-    fsmc_real_t w_d;       /* m/s, cascaded rate demand */
-    fsmc_real_t u_ff;      /* N, cascaded feed-forward */
-    fsmc_real_t nonfinite; /* 1 when the step was rejected, else 0 */
-} fsmc_sim_ctrl_sig_t;
-
 /* State of one controller of any kind (the member of its kind is used). It keeps the FIS
  * pointers of the configuration: the FIS must outlive the state. has_est/est belong to the
  * batch's dispatcher; fsmc_sim_ctrl_init leaves the estimator off (has_est = 0). */
@@ -310,13 +292,13 @@ fsmc_status_t fsmc_sim_ctrl_init(fsmc_sim_ctrl_state_t *state, const fsmc_sim_ct
 /* Forget the integrators, gates and first-step flags (the configuration is kept). */
 void fsmc_sim_ctrl_reset(fsmc_sim_ctrl_state_t *state);
 
-/* One step at time t [s] from the measured depth z [m] and heave rate w [m/s] (positive down)
- * and the reference z_d [m], zd_dot [m/s], zd_ddot [m/s^2]; *out receives every signal.
- * Returns FSMC_OK, FSMC_ERR_NONFINITE for a rejected step (a non-finite input or command:
- * out->u = 0, the state unchanged), or FSMC_ERR_NULL (nothing written). */
-fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, fsmc_real_t t, fsmc_real_t z,
-                                 fsmc_real_t w, fsmc_real_t z_d, fsmc_real_t zd_dot,
-                                 fsmc_real_t zd_ddot, fsmc_sim_ctrl_sig_t *out);
+/* One step (fsmc/ctrl.h): in->t [s], the measured depth in->z [m] and heave rate in->w [m/s]
+ * (positive down) and the reference in->z_d [m], in->zd_dot [m/s], in->zd_ddot [m/s^2]; *out
+ * receives every signal (NaN for the signals the kind does not have). Returns FSMC_OK,
+ * FSMC_ERR_NONFINITE for a rejected step (a non-finite input or command: out->u = 0,
+ * out->nonfinite = 1, the state unchanged), or FSMC_ERR_NULL (nothing written). */
+fsmc_status_t fsmc_sim_ctrl_step(fsmc_sim_ctrl_state_t *state, const fsmc_ctrl_in_t *in,
+                                 fsmc_ctrl_out_t *out);
 
 /* ---------------------------------------------------------------- incremental estimator */
 

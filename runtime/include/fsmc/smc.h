@@ -23,6 +23,7 @@
 #ifndef FSMC_SMC_H
 #define FSMC_SMC_H
 
+#include "fsmc/ctrl.h"
 #include "fsmc/fis.h"
 #include "fsmc/nominal.h"
 #include "fsmc/surface.h"
@@ -64,18 +65,6 @@ typedef struct {
     fsmc_real_t bias_gain; /* N s/m, bias_rate dt, precomputed */
 } fsmc_smc_t;
 
-/* Output of one step: the command and the signals logged by the simulator. */
-typedef struct {
-    fsmc_real_t u;     /* N, command (0 on non-finite input) */
-    fsmc_real_t s;     /* m/s, own surface */
-    fsmc_real_t s_nom; /* m/s, nominal surface e_dot + cfg.lam e */
-    fsmc_real_t lam;   /* 1/s */
-    fsmc_real_t gamma; /* m/s */
-    fsmc_real_t k;     /* N */
-    fsmc_real_t u_eq;  /* N */
-    fsmc_real_t u_sw;  /* N */
-} fsmc_smc_out_t;
-
 /* Validate cfg (including each FIS with fsmc_fis_check and its input count) and reset.
  * Returns FSMC_OK, FSMC_ERR_NULL or FSMC_ERR_CONFIG (obj untouched on error). */
 fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg);
@@ -84,16 +73,14 @@ fsmc_status_t fsmc_smc_init(fsmc_smc_t *obj, const fsmc_smc_cfg_t *cfg);
 void fsmc_smc_reset(fsmc_smc_t *obj);
 
 /*
- * One control step at time t [s] with measured depth z [m], heave velocity w [m/s] and the
- * reference z_d [m], zd_dot [m/s], zd_ddot [m/s^2]. Writes *out and returns FSMC_OK.
- * If any argument is NaN/Inf, or the computed command is not finite, the step is rejected
- * (docs/architecture.md, "Non-finite values"): out->u = u_eq = u_sw = 0, the other signals are
- * NaN, the state (the INITIAL gate) is left unchanged and FSMC_ERR_NONFINITE is returned.
- * t is only checked (the control law is time invariant).
+ * One control step (fsmc/ctrl.h): in->z [m], in->w [m/s] measured, in->z_d [m], in->zd_dot [m/s],
+ * in->zd_ddot [m/s^2] the reference. Writes every field of *out (v, integral, w_d, u_ff NaN:
+ * this law has none) and returns FSMC_OK. If any input is NaN/Inf, or the computed command is
+ * not finite, the step is rejected (docs/architecture.md, "Non-finite values"):
+ * out->u = u_eq = u_sw = 0, the other signals NaN, out->nonfinite = 1, the state (the INITIAL
+ * gate, the bias estimate) is left unchanged and FSMC_ERR_NONFINITE is returned.
  */
-fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, fsmc_real_t t, fsmc_real_t z, fsmc_real_t w,
-                            fsmc_real_t z_d, fsmc_real_t zd_dot, fsmc_real_t zd_ddot,
-                            fsmc_smc_out_t *out);
+fsmc_status_t fsmc_smc_step(fsmc_smc_t *obj, const fsmc_ctrl_in_t *in, fsmc_ctrl_out_t *out);
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from .layout import leaf_fields
 from .loader import CLib, load_library
 from .structs import ControllerConfig, fill_estimator
 
@@ -47,9 +48,12 @@ class ControllerState:
     ----------
     kind : str
         The controller kind (a ``fsmc_ctrl_kind_t`` name).
+    input_names : tuple of str
+        The fields of ``fsmc_ctrl_in_t`` (``fsmc/ctrl.h``), the parameters of :meth:`step`:
+        ``t`` s, ``z`` m, ``w`` m/s, ``z_d`` m, ``zd_dot`` m/s, ``zd_ddot`` m/s².
     signal_names : tuple of str
-        Keys of a step's signals: the fields of ``fsmc_sim_ctrl_sig_t`` (``u`` first, N), NaN
-        for the signals the kind does not have.
+        Keys of a step's signals: the fields of ``fsmc_ctrl_out_t`` (``fsmc/ctrl.h``; ``u``
+        first, N), NaN for the signals the kind does not have.
     """
 
     def __init__(self, controller: Mapping[str, object], dt: float, lib: CLib | None = None):
@@ -58,7 +62,8 @@ class ControllerState:
         self.config = ControllerConfig(clib, controller, float(dt))  # keeps the FIS alive
         ffi = clib.ffi
         self._state: Any = ffi.new("fsmc_sim_ctrl_state_t *")
-        self._out: Any = ffi.new("fsmc_sim_ctrl_sig_t *")
+        self._in: Any = ffi.new("fsmc_ctrl_in_t *")
+        self._out: Any = ffi.new("fsmc_ctrl_out_t *")
         self._status = clib.enums["fsmc_status_t"]
         code = int(clib.lib.fsmc_sim_ctrl_init(self._state, self.config.cfg))
         if code == self._status["err_config"]:
@@ -67,9 +72,8 @@ class ControllerState:
             raise RuntimeError(f"fsmc_sim_ctrl_init failed: {clib.status_text(code)}")
         kinds = {v: k for k, v in clib.enums["fsmc_ctrl_kind_t"].items()}
         self.kind: str = kinds[int(self.config.cfg.kind)]
-        self.signal_names: tuple[str, ...] = tuple(
-            name for name, _ in ffi.typeof("fsmc_sim_ctrl_sig_t").fields
-        )
+        self.input_names: tuple[str, ...] = tuple(leaf_fields(ffi, "fsmc_ctrl_in_t"))
+        self.signal_names: tuple[str, ...] = tuple(leaf_fields(ffi, "fsmc_ctrl_out_t"))
         self._step = clib.lib.fsmc_sim_ctrl_step
 
     def reset(self) -> None:
@@ -96,19 +100,10 @@ class ControllerState:
             ``status`` is ``FSMC_OK`` (0) or ``FSMC_ERR_NONFINITE`` for a rejected step (a
             non-finite input or command: ``u = 0``, ``nonfinite = 1``, the state unchanged).
         """
-        out = self._out
-        code = int(
-            self._step(
-                self._state,
-                float(t),
-                float(z),
-                float(w),
-                float(z_d),
-                float(zd_dot),
-                float(zd_ddot),
-                out,
-            )
-        )
+        inp, out = self._in, self._out
+        for name, value in zip(self.input_names, (t, z, w, z_d, zd_dot, zd_ddot), strict=True):
+            setattr(inp, name, float(value))
+        code = int(self._step(self._state, inp, out))
         if code not in (self._status["ok"], self._status["err_nonfinite"]):
             raise RuntimeError(f"fsmc_sim_ctrl_step failed: {self.clib.status_text(code)}")
         return {name: float(getattr(out, name)) for name in self.signal_names}, code
