@@ -5,6 +5,8 @@ rest, its four vertical motors driven by the manoeuvre's command (µs through th
 signs) through the vehicle's thrusters (its measured curve when it has one, at the battery's
 voltage); the battery sags linearly; the thrust acts ``delay`` s after it is logged; the external
 barometer samples the depth at 10 Hz, 37 ms after the motor outputs, with white pressure noise.
+:func:`esc_rpm` gives the ESCs' rpm of those motor outputs from the T200 table's rpm column (read
+here, bilinear in the voltage and the command), which the writers log when given.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+import fuzzysmc.vehicles
 from fuzzysmc.identify import excite
 from fuzzysmc.identify.autopilot_log import default_servos
 from fuzzysmc.plants.heave import HeaveParams, simulate_zoh
@@ -69,7 +72,29 @@ def fly(v: Vehicle, delay: float, noise_m: float = 0.01, seed: int = 0) -> Fligh
     return Flight(t_servo, pwm, t_baro, pressure, depth, t_volt, volt, T_PRE + man.t[-1] + 0.1)
 
 
-def write_tlog(path: Path, f: Flight, latency: float = 0.08) -> Path:
+def esc_rpm(f: Flight, v: Vehicle, scale: float = 1.0) -> np.ndarray:
+    """(n, 4) rpm of motors 5-8 at ``f.t_servo``: the table's rpm at every thruster's signed
+    command (``1500 + 400 c`` µs) and the held battery voltage, times ``scale``."""
+    _, signs = default_servos(v.n_thrusters)
+    table = Path(fuzzysmc.vehicles.__file__).with_name("data") / "t200.csv"
+    rows = [ln for ln in table.read_text().splitlines() if not ln.startswith("#")]
+    data = np.array([[float(x) for x in ln.split(",")[:3]] for ln in rows[1:]])
+    volts = np.unique(data[:, 0])
+    held_v = f.volt[np.clip(np.searchsorted(f.t_volt, f.t_servo, side="right") - 1, 0, None)]
+    pwm_eq = 1500.0 + (f.pwm - 1500.0) * np.asarray(signs)[None, :]
+    per_v = []
+    for vv in volts:
+        row = data[data[:, 0] == vv]
+        per_v.append(np.interp(pwm_eq, row[:, 1], row[:, 2]))
+    i = np.clip(np.searchsorted(volts, held_v, side="right") - 1, 0, volts.size - 2)
+    a = ((held_v - volts[i]) / (volts[i + 1] - volts[i]))[:, None]
+    grid = np.array(per_v)  # (n_v, n, 4)
+    n = np.arange(held_v.size)
+    rpm = grid[i, n] + a * (grid[i + 1, n] - grid[i, n])
+    return scale * rpm
+
+
+def write_tlog(path: Path, f: Flight, latency: float = 0.08, rpm: np.ndarray | None = None) -> Path:
     """A telemetry log: 8-byte big-endian µs arrival stamp, then the MAVLink 2 packet."""
     os.environ.setdefault("MAVLINK20", "1")
     from pymavlink import mavutil
@@ -116,6 +141,11 @@ def write_tlog(path: Path, f: Flight, latency: float = 0.08) -> Path:
         c = (pwm[0] - 1500.0) / 400.0
         z_in = int(round(500.0 - 500.0 * c / PILOT_GAIN))
         put(t, ml.MAVLink_manual_control_message(1, 0, 0, z_in, 0, 0), gcs)
+    if rpm is not None:  # ESC telemetry of motors 5-8, 20 ms after the outputs (no time stamp)
+        for t, r in zip(f.t_servo, rpm, strict=True):
+            vals = [int(round(x)) for x in r]
+            put(t + 0.02, ml.MAVLink_esc_telemetry_5_to_8_message(
+                [30] * 4, [1500] * 4, [100] * 4, [0] * 4, vals, [1] * 4))  # fmt: skip
     for t, pa, z in zip(f.t_baro, f.pressure, f.depth, strict=True):
         ms = int(round(t * 1e3))
         put(t, ml.MAVLink_scaled_pressure2_message(ms, float(pa) / 100.0, 0.0, 1500))
@@ -139,11 +169,12 @@ _FORMATS = {
     "BAT": (132, "QBf", "TimeUS,Inst,Volt"),
     "MODE": (133, "QMBB", "TimeUS,Mode,ModeNum,Rsn"),
     "ARM": (134, "QBIBB", "TimeUS,ArmState,ArmChecks,Forced,Method"),
+    "ESC": (135, "QBff", "TimeUS,Instance,RPM,Volt"),
 }
 _STRUCT = {"Q": "Q", "B": "B", "f": "f", "H": "H", "M": "b", "I": "I"}
 
 
-def write_bin(path: Path, f: Flight) -> Path:
+def write_bin(path: Path, f: Flight, rpm: np.ndarray | None = None) -> Path:
     """A DataFlash log: FMT rows for the messages written, then the messages in time order."""
     head = b"\xa3\x95"
     buf = bytearray()
@@ -167,6 +198,10 @@ def write_bin(path: Path, f: Flight) -> Path:
         outs = [1500] * 14
         outs[4:8] = [int(x) for x in pwm]
         rows.append((t, "RCOU", (us(t), *outs)))
+    if rpm is not None:  # one ESC row per motor (instances 4-7: motors 5-8), 20 ms later
+        for t, r in zip(f.t_servo, rpm, strict=True):
+            for j, x in enumerate(r):
+                rows.append((t + 0.02, "ESC", (us(t + 0.02), 4 + j, float(x), 15.0)))
     for t, pa, z in zip(f.t_baro, f.pressure, f.depth, strict=True):
         rows.append((t, "BARO", (us(t), 0, 0.0, P_ATM + 2000.0)))  # the enclosure's barometer
         rows.append((t, "BARO", (us(t), 1, 0.0, float(pa))))

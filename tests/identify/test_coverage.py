@@ -30,7 +30,18 @@ def test_mismatched_cases_depart_as_stated() -> None:
     logs = {c: synthetic_log(v, man, c, 0.01, 5).segments[0] for c in CASES}
     nominal = logs["nominal"]
     for c, seg in logs.items():
-        assert seg.u == pytest.approx(man.thrust), c  # the log always states the linear map
+        if c != "symmetric":  # the log states the linear map
+            assert seg.u == pytest.approx(man.thrust), c
+    # symmetric: the reverse thrust stated max_down/max_up (51.5/39.9 N) times too large
+    sym, up = logs["symmetric"].u, man.thrust < 0.0
+    assert sym[~up] == pytest.approx(man.thrust[~up])
+    assert sym[up] == pytest.approx(man.thrust[up] * 5.25 / 4.07, rel=2e-3)
+    # t200: the T200's published thrust at 16 V acts, 1.82 kgf per thruster at command 0.5
+    from fuzzysmc.vehicles.curve import t200
+
+    assert float(t200().thrust_at(0.5, 16.0)) / 9.80665 == pytest.approx(1.82, abs=0.02)
+    t2 = logs["t200"].z - man.z
+    assert float(np.std(t2 - (nominal.z - man.z))) > 0.05  # departs from the linear map's depth
     noise = nominal.z - man.z
     assert abs(float(np.std(noise)) - 0.01) < 0.002 and abs(_acf(noise, 1)[0]) < 0.15
     coloured = logs["coloured"].z - man.z

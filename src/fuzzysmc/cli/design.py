@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from fuzzysmc.cli.options import EXIT_OK, EXIT_USAGE, add_force
+from fuzzysmc.cli.options import EXIT_OK, EXIT_USAGE, add_force, add_water
 from fuzzysmc.design import CONTROLLERS, DEFAULT_BAND, DesignError, design
 from fuzzysmc.design_rate import DESIGN_ESTIMATORS, Loop, LoopError
 from fuzzysmc.outfile import write_text
@@ -49,12 +49,7 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         choices=CONTROLLERS,
         help="controller to design (default: fsmc_all)",
     )
-    p.add_argument(
-        "--water",
-        default=None,
-        metavar="WATER",
-        help="water density: fresh, sea or kg/m^3 (default: the vehicle file's)",
-    )
+    add_water(p, help="water density: fresh, sea or kg/m^3 (default: the vehicle file's)")
     loop = p.add_argument_group(
         "the loop it flies in (any of these: the rate-aware design, docs/vehicles.md)"
     )
@@ -89,16 +84,6 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     p.set_defaults(func=cmd_design)
 
 
-def _water(args: argparse.Namespace) -> str | float | None:
-    """``--water``: a name stays a string, a number becomes one (kg/m^3)."""
-    if args.water is None:
-        return None
-    try:
-        return float(args.water)
-    except ValueError:
-        return str(args.water)
-
-
 def _loop(args: argparse.Namespace) -> Loop | None:
     """The loop of ``--rate``, ``--sensor-rate``, ``--delay``, ``--estimator`` (None: none given)."""
     given = (args.rate, args.sensor_rate, args.delay, args.estimator)
@@ -119,7 +104,7 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             args.vehicle,
             step=args.step,
             controller=args.controller,
-            water=_water(args),
+            water=args.water,
             loop=_loop(args),
             band=args.band,
         )

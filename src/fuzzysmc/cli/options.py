@@ -26,12 +26,14 @@ __all__ = [
     "add_no_figures",
     "add_resume",
     "add_set",
+    "add_water",
     "add_workers",
     "debug_parent",
     "formatter",
     "int_at_least",
     "name_list",
     "overrides",
+    "water_spec",
 ]
 
 EXIT_OK = 0
@@ -137,3 +139,31 @@ def name_list(text: str) -> list[str]:
     if not all(out):
         raise argparse.ArgumentTypeError(f"expected NAME[,NAME...], got {text!r}")
     return out
+
+
+def water_spec(text: str) -> str | float:
+    """An argparse type: a water, ``fresh``, ``sea`` or a density in kg/m^3, checked by
+    :func:`fuzzysmc.vehicles.water.water_density` (the one parser of a water); a name stays a
+    name (a scenario keeps it so), a number becomes a float."""
+    from fuzzysmc.vehicles.errors import VehicleError
+    from fuzzysmc.vehicles.water import water_density
+
+    spec: str | float
+    try:
+        spec = float(text)
+    except ValueError:
+        spec = text.strip().lower()
+    try:
+        water_density(spec, key="water")
+    except VehicleError as exc:
+        raise argparse.ArgumentTypeError("; ".join(exc.problems)) from None
+    return spec
+
+
+def add_water(p: argparse.ArgumentParser | Any, *flags: str, help: str) -> None:
+    """``--water WATER`` (and any other ``flags``) into ``args.water``: :func:`water_spec` or
+    ``None`` when not given."""
+    p.add_argument(
+        *(flags or ("--water",)), dest="water", type=water_spec, default=None, metavar="WATER",
+        help=help,
+    )  # fmt: skip

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from fuzzysmc.cli.options import EXIT_OK, add_force, add_no_figures, formatter
+from fuzzysmc.cli.options import EXIT_OK, add_force, add_no_figures, add_water, formatter
 from fuzzysmc.errors import CommandError
 from fuzzysmc.limits import MAGNITUDE_MAX, number_problem
 from fuzzysmc.outfile import claim
@@ -78,9 +78,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     )
     g.add_argument(
         "--thrust-source",
-        choices=("auto", "servo", "manual"),
+        choices=("auto", "servo", "manual", "rpm"),
         default="auto",
-        help="thrust from the motor outputs or the pilot input (default: motor outputs when logged)",
+        help="thrust from the motor outputs, the pilot input or the ESC rpm (T200 thrusters; "
+        "default: motor outputs when logged, checked against the rpm when logged)",
     )
     g.add_argument(
         "--servos",
@@ -98,13 +99,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     g.add_argument(
         "--pilot-gain", type=float, default=None, help="ArduSub's JS_GAIN, for the pilot input"
     )
-    g.add_argument(
-        "--water-density",
-        type=float,
-        default=None,
-        metavar="KG_M3",
-        help="water density of the pressure depth (default: the vehicle's, else 1025)",
-    )
+    add_water(
+        g, "--water", "--water-density",
+        help="water of the pressure depth: fresh, sea or kg/m^3 (default: the vehicle's, else sea)",
+    )  # fmt: skip
     g.add_argument(
         "--from", dest="t_from", type=float, default=None, metavar="S", help="start (s since boot)"
     )
@@ -154,9 +152,9 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         "--validate",
         action="append",
         default=[],
-        type=Path,
         metavar="OTHER",
-        help="a separate log (.csv, .bin, .tlog; repeatable) the identified model predicts: "
+        help="a separate log (.csv, .bin, .tlog; repeatable) the identified model predicts, or "
+        "'descents' ('ascents'): fit the log's ascents (descents) and predict the other half; "
         "its NRMSE and residual figures join the report",
     )
     p.add_argument("--name", default=None, help="name of the identified vehicle")
@@ -278,6 +276,7 @@ def _numbers_list(text: str | None, option: str, kind: type[Any]) -> list[Any] |
 def _read_autopilot(path: Path, vehicle: Any, args: argparse.Namespace) -> Any:
     """An ArduSub log read with the command line's options (``--vehicle`` required)."""
     from fuzzysmc.identify.autopilot_log import read_autopilot_log
+    from fuzzysmc.vehicles.water import water_density
 
     if vehicle is None:
         raise CommandError(
@@ -292,7 +291,7 @@ def _read_autopilot(path: Path, vehicle: Any, args: argparse.Namespace) -> Any:
         servos=_numbers_list(args.servos, "--servos", int),
         servo_signs=_numbers_list(args.servo_signs, "--servo-signs", float),
         pilot_gain=args.pilot_gain,
-        water_density=args.water_density,
+        water_density=None if args.water is None else water_density(args.water),
         t_from=args.t_from,
         t_to=args.t_to,
         modes=args.mode,
@@ -307,6 +306,7 @@ IDENTIFY_KIND = "fuzzysmc.identify"
 def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc identify``."""
     from fuzzysmc.identify import IdentifyError, fit, read_log
+    from fuzzysmc.identify.direction import DIRECTIONS, other_direction, split_by_direction
     from fuzzysmc.identify.report import to_vehicle, write_report
     from fuzzysmc.identify.validate import validate
     from fuzzysmc.rundir import RunDirError, atomic_dir, base_manifest, check_target, write_json
@@ -317,13 +317,19 @@ def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.out.suffix != ".toml":
         raise CommandError(f"--out: a vehicle file ends in .toml, got {str(args.out)!r}")
     fix = _parse_fix(args.fix)
+    halves = [v for v in args.validate if v in DIRECTIONS]
+    files = [Path(v) for v in args.validate if v not in DIRECTIONS]
+    if len(halves) > 1:
+        raise CommandError(
+            f"--validate: {' and '.join(halves)}: give one half (the other one is fitted)"
+        )
     report_dir = (
         args.report if args.report is not None else args.out.with_name(f"{args.out.stem}_report")
     )
     inputs = [*args.logs, *([args.vehicle] if args.vehicle else [])]
     try:
-        check_target(Path(report_dir), kind=IDENTIFY_KIND, inputs=[*args.logs, *args.validate])
-        claim(args.out, force=args.force, inputs=[*inputs, *args.validate])  # before the fit
+        check_target(Path(report_dir), kind=IDENTIFY_KIND, inputs=[*args.logs, *files])
+        claim(args.out, force=args.force, inputs=[*inputs, *files])  # before the fit
     except RunDirError as exc:
         raise CommandError(str(exc)) from None
     try:
@@ -344,7 +350,10 @@ def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             )
 
         logs = [read(p) for p in args.logs]
-        others = [read(p) for p in args.validate]
+        others = [read(p) for p in files]
+        if halves:  # fit one direction of motion, predict the other
+            others.insert(0, split_by_direction(logs, halves[0]))
+            logs = [split_by_direction(logs, other_direction(halves[0]))]
         res = fit(
             logs, fit_lag=args.fit_lag, fit_delay=args.fit_delay, fix=fix, holdout=args.holdout
         )
@@ -352,7 +361,7 @@ def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         vehicle = to_vehicle(res, base, args.name or args.out.stem)
     except (VehicleError, IdentifyError) as exc:
         raise _user_error(exc) from None
-    with atomic_dir(report_dir, inputs=[*args.logs, *args.validate]) as tmp:
+    with atomic_dir(report_dir, inputs=[*args.logs, *files]) as tmp:
         write_report(res, tmp, figures=not args.no_figures, validation=checked)
         write_json(
             tmp / "manifest.json",
@@ -361,7 +370,8 @@ def cmd_identify(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 backend="python",
                 extra={
                     "logs": [str(p) for p in args.logs],
-                    "validation_logs": [str(p) for p in args.validate],
+                    "validation_logs": [str(p) for p in files],
+                    "validation_half": halves[0] if halves else None,
                     "vehicle_file": str(args.out),
                     "command": ["fuzzysmc", *getattr(args, "argv", [])],
                 },

@@ -10,6 +10,7 @@ depth, EKF              ``GLOBAL_POSITION_INT.relative_alt`` (mm, up)   ``XKF1.P
 thrust, motor outputs   ``SERVO_OUTPUT_RAW.servoN_raw`` (µs)            ``RCOU.CN`` (µs)
 thrust, pilot input     ``MANUAL_CONTROL.z`` (0..1000, 500 neutral)      —
 battery voltage         ``SYS_STATUS.voltage_battery`` (mV)             ``BAT.Volt`` (V)
+ESC rpm (when logged)   ``ESC_TELEMETRY_1_TO_4/5_TO_8.rpm``             ``ESC.RPM``, ``Instance``
 mode, arming            ``HEARTBEAT`` (``custom_mode``, armed flag)      ``MODE.ModeNum``, ``ARM``
 ======================  ==============================================  ===========================
 
@@ -44,10 +45,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from fuzzysmc.identify.errors import IdentifyError
+from fuzzysmc.identify.esc import esc_thrust, rpm_check
 from fuzzysmc.identify.log import HeaveLog, Segment
 from fuzzysmc.infile import describe_mode
 from fuzzysmc.limits import AUTOPILOT_LOG_BYTES_MAX
 from fuzzysmc.vehicles.curve import curve_by_name
+from fuzzysmc.vehicles.rpm import t200_rpm
 from fuzzysmc.vehicles.vehicle import Vehicle
 from fuzzysmc.vehicles.water import (
     STANDARD_GRAVITY,
@@ -80,6 +83,8 @@ ARDUSUB_MODES: dict[str, int] = {
     "MOTOR_DETECT": 20,
 }
 _GCS_TYPE, _INVALID_AUTOPILOT, _ARMED_FLAG = 6, 8, 128
+#: The telemetry's ESC messages → the motor number (1-based) of their first entry.
+_ESC_TELEMETRY = {"ESC_TELEMETRY_1_TO_4": 1, "ESC_TELEMETRY_5_TO_8": 5, "ESC_TELEMETRY_9_TO_12": 9}
 
 
 def default_servos(n_thrusters: int) -> tuple[tuple[int, ...], tuple[float, ...]]:
@@ -111,6 +116,7 @@ class AutopilotSeries:
     voltage: tuple[FloatArray, FloatArray] | None = None  # V
     mode: tuple[FloatArray, FloatArray] | None = None  # custom mode number
     armed: tuple[FloatArray, FloatArray] | None = None  # 1.0 armed, 0.0 disarmed
+    esc_rpm: dict[int, tuple[FloatArray, FloatArray]] = field(default_factory=dict)  # motor: rpm
     notes: list[str] = field(default_factory=list)
 
 
@@ -132,7 +138,8 @@ def _read_bin(conn: Any, src: str, baro_instance: int) -> AutopilotSeries:
     out = AutopilotSeries(src)
     pres, ekf, volt, mode, armed = [], [], [], [], []
     servo_t, servo_v = [], []
-    types = ["BARO", "XKF1", "NKF1", "RCOU", "BAT", "MODE", "ARM", "EV"]
+    esc: dict[int, list[tuple[float, float]]] = {}
+    types = ["BARO", "XKF1", "NKF1", "RCOU", "BAT", "MODE", "ARM", "EV", "ESC"]
     while (m := conn.recv_match(type=types)) is not None:
         d = m.to_dict()
         kind = m.get_type()
@@ -152,8 +159,11 @@ def _read_bin(conn: Any, src: str, baro_instance: int) -> AutopilotSeries:
             armed.append((t, 1.0 if int(d["ArmState"]) else 0.0))
         elif kind == "EV" and int(d.get("Id", 0)) in (10, 11):
             armed.append((t, 1.0 if int(d["Id"]) == 10 else 0.0))
+        elif kind == "ESC" and "RPM" in d:  # Instance 0 is motor 1
+            esc.setdefault(int(d.get("Instance", 0)) + 1, []).append((t, abs(float(d["RPM"]))))
     out.pressure, out.ekf_depth, out.voltage = _pairs(pres), _pairs(ekf), _pairs(volt)
     out.mode, out.armed = _pairs(mode), _pairs(armed)
+    out.esc_rpm = {k: p for k, rows in sorted(esc.items()) if (p := _pairs(rows)) is not None}
     if servo_t:
         order = np.argsort(servo_t, kind="stable")
         out.servos = np.asarray(servo_t)[order], np.asarray(servo_v)[order]
@@ -173,6 +183,7 @@ def _read_tlog(conn: Any, src: str) -> AutopilotSeries:
         "MANUAL_CONTROL",
         "SYS_STATUS",
         "HEARTBEAT",
+        *_ESC_TELEMETRY,
     ]
     while (m := conn.recv_match(type=types)) is not None:
         kind = m.get_type()
@@ -194,6 +205,9 @@ def _read_tlog(conn: Any, src: str) -> AutopilotSeries:
         else:
             if kind == "MANUAL_CONTROL":
                 untimed.append(("z", stamp, float(m.z)))
+            elif kind in _ESC_TELEMETRY:  # four motors from _ESC_TELEMETRY[kind]
+                for i, rpm in enumerate(m.rpm):
+                    untimed.append((f"esc{_ESC_TELEMETRY[kind] + i}", stamp, float(rpm)))
             elif kind == "SYS_STATUS" and m.voltage_battery != 65535:
                 untimed.append(("v", stamp, float(m.voltage_battery) * 1e-3))
             elif kind == "HEARTBEAT" and m.type != _GCS_TYPE and m.autopilot != _INVALID_AUTOPILOT:
@@ -206,13 +220,15 @@ def _read_tlog(conn: Any, src: str) -> AutopilotSeries:
             raise IdentifyError(["no message with the autopilot's boot time"], src)
         off = float(np.median(offsets))
         for key, stamp, val in untimed:
-            rows[key].append((stamp - off, val))
+            rows.setdefault(key, []).append((stamp - off, val))
     out.pressure, out.ekf_depth, out.voltage = (
         _pairs(rows["p"]),
         _pairs(rows["e"]),
         _pairs(rows["v"]),
     )
     out.mode, out.armed, out.manual_z = _pairs(rows["m"]), _pairs(rows["a"]), _pairs(rows["z"])
+    esc = sorted((int(k[3:]), v) for k, v in rows.items() if k.startswith("esc"))
+    out.esc_rpm = {k: p for k, v in esc if (p := _pairs(v)) is not None}
     if servo_t:
         order = np.argsort(servo_t, kind="stable")
         out.servos = np.asarray(servo_t)[order], np.asarray(servo_v)[order]
@@ -281,6 +297,49 @@ def _hold_average(ts: FloatArray, us: FloatArray, t: FloatArray) -> FloatArray:
     return np.concatenate([avg, _hold(ts, us, t[-1:])])
 
 
+def _esc(
+    s: AutopilotSeries,
+    vehicle: Vehicle,
+    motors: list[int] | None,
+    outputs: tuple[FloatArray, FloatArray, FloatArray],
+    use: bool,
+    notes: list[str],
+) -> tuple[FloatArray, FloatArray]:
+    """The ESC rpm's check of the output thrust (a note), or with ``use`` its thrust instead
+    (:mod:`fuzzysmc.identify.esc`); ``outputs``: the times, commands and thrust of the outputs."""
+    tu, cmds, per = outputs
+    why = ""
+    if not s.esc_rpm:
+        why = "no ESC rpm in the log"
+    elif vehicle.curve != "t200":
+        why = (
+            f"ESC rpm logged, not used: {vehicle.name!r} has no T200 thrusters "
+            '(thruster.curve = "t200"), the only rpm table shipped'
+        )
+    elif motors is None:
+        why = "ESC rpm logged, not used: the thrust comes from the pilot input"
+    rt = None
+    if not why and motors is not None:
+        rt = esc_thrust(s.esc_rpm, motors, tu, cmds, s.voltage, vehicle.battery_voltage, t200_rpm())
+        if rt is None:
+            why = (
+                f"ESC rpm logged for motors {sorted(s.esc_rpm)}, not for all of {motors}: not used"
+            )
+    if rt is None:
+        if use:
+            raise IdentifyError([f"--thrust-source rpm: {why}"], s.source)
+        if s.esc_rpm:
+            notes.append(why)
+        return tu, per
+    check = rpm_check((tu, per), rt)
+    if check is not None:
+        notes.append(check.note(motors or [], "T200"))
+    if use:
+        notes.append("thrust from the ESC rpm (T200 table) instead of the motor outputs")
+        return rt
+    return tu, per
+
+
 def _mode_number(mode: str) -> int:
     key = mode.strip().upper().replace(" ", "_")
     if key in ARDUSUB_MODES:
@@ -322,8 +381,10 @@ def read_autopilot_log(
     depth_source
         ``"pressure"`` (the external barometer), ``"ekf"`` or ``"auto"`` (pressure when logged).
     thrust_source
-        ``"servo"`` (motor outputs), ``"manual"`` (pilot input with ``pilot_gain``) or ``"auto"``
-        (motor outputs when logged).
+        ``"servo"`` (motor outputs), ``"manual"`` (pilot input with ``pilot_gain``), ``"rpm"``
+        (the ESCs' rpm through the T200's rpm table, the side from the motor outputs) or
+        ``"auto"`` (motor outputs when logged). With the motor outputs, logged ESC rpm is
+        compared with their thrust (a note; :mod:`fuzzysmc.identify.esc`).
     servos, servo_signs
         The vertical thrusters' outputs (1-based) and their signs (``+1``: a higher output pushes
         down); default :func:`default_servos` of the vehicle's thruster count.
@@ -352,8 +413,10 @@ def read_autopilot_log(
     """
     if depth_source not in ("auto", "pressure", "ekf"):
         raise IdentifyError([f"depth source {depth_source!r}: expected auto, pressure or ekf"])
-    if thrust_source not in ("auto", "servo", "manual"):
-        raise IdentifyError([f"thrust source {thrust_source!r}: expected auto, servo or manual"])
+    if thrust_source not in ("auto", "servo", "manual", "rpm"):
+        raise IdentifyError(
+            [f"thrust source {thrust_source!r}: expected auto, servo, manual or rpm"]
+        )
     if vehicle.thruster.is_ideal:
         raise IdentifyError(
             [f"vehicle {vehicle.name!r} has an ideal thruster: no thrust map for motor outputs"]
@@ -382,7 +445,8 @@ def read_autopilot_log(
         )
     # thrust
     v_map = vehicle.thruster.voltage
-    if thrust_source in ("auto", "servo") and s.servos is not None:
+    motors: list[int] | None = None  # the motor outputs the thrust comes from
+    if thrust_source in ("auto", "servo", "rpm") and s.servos is not None:
         if servos is None:
             servos, default_signs = default_servos(vehicle.n_thrusters)
             servo_signs = default_signs if servo_signs is None else servo_signs
@@ -399,7 +463,7 @@ def read_autopilot_log(
             raise IdentifyError([f"motor outputs {list(servos)} are not all logged"], src)
         cmd = np.clip((pwm - 1500.0) / 400.0 * np.asarray(signs), -1.0, 1.0)
         per = vehicle.thruster.thrust(cmd).sum(axis=1)
-        cmds = cmd
+        cmds, motors = cmd, list(servos)
         notes.append(
             f"thrust from motor outputs {list(servos)} (signs {signs}) through the thrust map of "
             f"{vehicle.name!r}"
@@ -440,6 +504,7 @@ def read_autopilot_log(
         )
     else:
         notes.append(f"no battery voltage logged: the thrust map's {v_map:g} V taken")
+    tu, per = _esc(s, vehicle, motors, (tu, cmds, per), thrust_source == "rpm", notes)
     # selection
     keep = (tz >= tu[0]) & np.isfinite(z)
     if t_from is not None:

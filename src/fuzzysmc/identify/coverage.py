@@ -13,7 +13,13 @@ largest relative error (used by ``scripts/validate_identify.py`` and its CI test
 - ``lag``: a first-order thrust lag of 0.3 s (fitted with the lag);
 - ``coloured``: AR(1) depth noise, coefficient 0.8 per sample, the same std;
 - ``convex``: the thrust follows a convex curve, ``((|c| - δ)/(1 - δ))^1.5`` of the end points,
-  while the log states the linear map's thrust (a thrust-curve error; not fitted).
+  while the log states the linear map's thrust (a thrust-curve error; not fitted);
+- ``t200``: the thrusters follow the vehicle's measured curve (the T200's published bollard
+  thrust at the map's voltage, :mod:`fuzzysmc.vehicles.curve`) while the log states the linear
+  map's thrust (the error of a vehicle file without ``thruster.curve``; not fitted);
+- ``symmetric``: the log states a symmetric map, the reverse thrust as large as the forward one,
+  while the thrusters give the vehicle's (the T200's reverse thrust is 22 % weaker: a
+  direction-dependent thrust error, which ``--validate descents`` exposes).
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from fuzzysmc.identify.excite import Manoeuvre, excite
 from fuzzysmc.identify.fit import fit
 from fuzzysmc.identify.log import HeaveLog, Segment
 from fuzzysmc.plants.heave import HeaveParams, simulate_zoh
+from fuzzysmc.vehicles.curve import curve_by_name
 from fuzzysmc.vehicles.vehicle import Vehicle
 
 FloatArray = NDArray[np.float64]
@@ -41,6 +48,8 @@ CASES: dict[str, str] = {
     "lag": "first-order thrust lag 0.3 s (lag fitted)",
     "coloured": "AR(1) depth noise, 0.8 per sample",
     "convex": "convex thrust curve (exponent 1.5), the log states the linear map",
+    "t200": "the T200's measured curve acts, the log states the linear map",
+    "symmetric": "the log states reverse thrust = forward thrust, the thrusters give the vehicle's",
 }
 _DELAY, _LAG, _AR = 0.2, 0.3, 0.8
 
@@ -73,14 +82,34 @@ def _convex_thrust(v: Vehicle, command: FloatArray) -> FloatArray:
     return out
 
 
+def _t200_thrust(v: Vehicle, command: FloatArray) -> FloatArray:
+    if v.curve == "linear":
+        raise ValueError(f"case 't200': vehicle {v.name!r} has no measured thruster curve")
+    out: FloatArray = v.n_thrusters * curve_by_name(v.curve).thrust_at(command, v.thruster.voltage)
+    return out
+
+
+def _symmetric_thrust(v: Vehicle, command: FloatArray) -> FloatArray:
+    """The thrust a map with the reverse limit equal to the forward one states."""
+    if v.thruster.is_ideal:
+        raise ValueError(f"case 'symmetric': vehicle {v.name!r} has an ideal thruster")
+    u = v.thrust(command)
+    out: FloatArray = np.where(u < 0.0, u * v.thruster.max_down / v.thruster.max_up, u)
+    return out
+
+
 def synthetic_log(
     vehicle: Vehicle, man: Manoeuvre, case: str, noise_std: float, seed: int
 ) -> HeaveLog:
     """One synthetic log of ``case`` (``numpy.random.default_rng(seed)`` draws the noise)."""
     if case not in CASES:
         raise ValueError(f"case {case!r}: expected one of {', '.join(CASES)}")
-    u_log = man.thrust
-    u_act = _convex_thrust(vehicle, man.command) if case == "convex" else u_log
+    u_log = _symmetric_thrust(vehicle, man.command) if case == "symmetric" else man.thrust
+    u_act = man.thrust
+    if case == "convex":
+        u_act = _convex_thrust(vehicle, man.command)
+    elif case == "t200":
+        u_act = _t200_thrust(vehicle, man.command)
     if case == "delay":
         k = int(round(_DELAY / float(man.t[1] - man.t[0])))
         u_act = np.concatenate([np.full(k, u_act[0]), u_act[: u_act.size - k]])
