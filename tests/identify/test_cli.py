@@ -112,3 +112,26 @@ def test_validate_predicts_another_manoeuvre(
     report = (tmp_path / "v_report" / "report.md").read_text()
     assert "## Validation: the model predicting other.csv" in report
     assert (tmp_path / "v_report" / "figures" / "validation_residuals.png").is_file()
+
+
+def test_water_is_one_option_for_design_and_identify(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``design --water`` and ``identify --water``/``--water-density`` take the same values, read
+    by ``vehicles.water.water_density``, and refuse the same way (exit 2 naming the value)."""
+    from fuzzysmc.cli.options import water_spec
+    from fuzzysmc.vehicles.water import water_density
+
+    assert water_spec("Sea") == "sea" and water_spec("1012") == 1012.0
+    assert water_density(water_spec("fresh")) == 1000.0
+    out = str(tmp_path / "v.toml")
+    log = str(tmp_path / "dive.bin")
+    for bad, says in (("brine", "got 'brine'"), ("5000", "[900, 1100] kg/m^3, got 5000.0")):
+        for argv in (
+            ["design", "bluerov2_heavy", "--water", bad],
+            ["identify", log, "--vehicle", "bluerov2_heavy", "--water", bad, "--out", out],
+            ["identify", log, "--vehicle", "bluerov2_heavy", "--water-density", bad, "--out", out],
+        ):
+            assert main(argv) == 2
+            err = capsys.readouterr().err
+            assert "water" in err and says in err and "Traceback" not in err, argv
