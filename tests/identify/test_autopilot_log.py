@@ -22,7 +22,7 @@ from fuzzysmc.vehicles import load_vehicle  # noqa: E402
 sys.path.insert(0, str(Path(__file__).parent))
 import mavlog  # noqa: E402
 
-DELAY = 0.15
+DELAY = 0.2  # the "Done when" of the ArduSub reader: a typical EKF + link latency
 
 
 @pytest.fixture(scope="module")
