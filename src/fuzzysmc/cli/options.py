@@ -160,9 +160,9 @@ def water_spec(text: str) -> str | float:
     return spec
 
 
-def add_water(p: argparse.ArgumentParser | Any, *flags: str, help: str) -> None:
-    """``--water WATER`` (and any other ``flags``) into ``args.water``: :func:`water_spec` or
-    ``None`` when not given."""
+def add_water(p: Any, *flags: str, help: str) -> None:
+    """``--water WATER`` (or the given ``flags``) into ``args.water`` on a parser or an argument
+    group ``p``: :func:`water_spec`, or ``None`` when not given."""
     p.add_argument(
         *(flags or ("--water",)), dest="water", type=water_spec, default=None, metavar="WATER",
         help=help,
