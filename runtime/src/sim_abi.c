@@ -148,6 +148,7 @@
     X(fsmc_sim_run_t, sensor_q, fsmc_real_t) \
     X(fsmc_sim_run_t, n_sensor_noise, int64_t) \
     X(fsmc_sim_run_t, sensor_noise, const fsmc_real_t *) \
+    X(fsmc_sim_run_t, sensor_delay_steps, int64_t) \
     X(fsmc_sim_run_t, deadband, fsmc_real_t) \
     X(fsmc_sim_run_t, n_map, int64_t) \
     X(fsmc_sim_run_t, map_x, const fsmc_real_t *) \

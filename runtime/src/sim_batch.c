@@ -101,7 +101,8 @@ fsmc_status_t fsmc_sim_run_check(const fsmc_sim_cfg_t *cfg, const fsmc_sim_run_t
         run->sensor_q < FSMC_R(0.0) || run->n_sensor_noise < 0 ||
         (run->n_sensor_noise > 0 &&
          (run->sensor_noise == 0 ||
-          run->n_sensor_noise < (cfg->n_steps - 1) / fsmc_sim_dec_(run) + 1))) {
+          run->n_sensor_noise < (cfg->n_steps - 1) / fsmc_sim_dec_(run) + 1)) ||
+        run->sensor_delay_steps < 0 || run->sensor_delay_steps > FSMC_SIM_MAX_SENSOR_DELAY) {
         return FSMC_ERR_CONFIG;
     }
     if (!isfinite(run->deadband) || run->deadband < FSMC_R(0.0) || run->n_map < 0 ||
@@ -169,6 +170,8 @@ typedef struct {
     fsmc_real_t *row[FSMC_SIM_N_SIGNALS]; /* this run's row of each requested trace, or 0 */
     fsmc_real_t x[3];                     /* m, m/s, N: z, w, u_a */
     fsmc_real_t y_meas;                   /* m, held sensor reading */
+    fsmc_real_t y_seen;                   /* m, the reading the estimator got (after the delay) */
+    fsmc_real_t y_line[FSMC_SIM_MAX_SENSOR_DELAY + 1]; /* m, y_meas of step i at [i % (d + 1)] */
     fsmc_real_t surfaced;                 /* 1 when the surface clamped z in the last period */
     int64_t o;                            /* trace samples written */
     int32_t keep;                         /* steps until the next kept trace sample */
@@ -202,6 +205,7 @@ static void fsmc_sim_start_(fsmc_sim_state_ *st, const fsmc_sim_ctrl_ *tmpl, fsm
     st->x[1] = run->w0;
     st->x[2] = FSMC_R(0.0); /* N, u_a(0) = 0 */
     st->y_meas = FSMC_R(0.0);
+    st->y_seen = FSMC_R(0.0);
     st->surfaced = FSMC_R(0.0);
     st->o = 0;
     st->keep = 0;
@@ -221,13 +225,20 @@ static void fsmc_sim_control_(fsmc_sim_state_ *st, const fsmc_sim_cfg_t *cfg,
     fsmc_ref_eval(&run->ref, t_k, &p->z_d, &p->zd_dot, &p->zd_ddot); /* 1. */
     if (st->ctrl.has_est) { /* 2. sensor, 3. estimator (on u_s of period k-1) */
         const int64_t dec = fsmc_sim_dec_(run);
-        const int32_t fresh = (k % dec == 0) ? 1 : 0;
+        const int64_t d = run->sensor_delay_steps;
+        int32_t fresh = (k % dec == 0) ? 1 : 0;
         if (fresh) {
             const fsmc_real_t *sn = (run->n_sensor_noise > 0) ? run->sensor_noise : 0;
             st->y_meas = fsmc_sensor_sample(st->x[0], run->sensor_bias, run->sensor_q,
                                             sn ? sn[k / dec] : FSMC_R(0.0));
         }
-        (void)fsmc_est_step(&st->ctrl.est, st->y_meas, fresh, st->act.u_prev, &p->eo);
+        st->y_seen = st->y_meas;
+        if (d > 0) { /* the transport delay: the reading of step k - d (of step 0 until then) */
+            st->y_line[k % (d + 1)] = st->y_meas;
+            st->y_seen = st->y_line[(k < d) ? 0 : (k - d) % (d + 1)];
+            fresh = (k >= d && (k - d) % dec == 0) ? 1 : 0;
+        }
+        (void)fsmc_est_step(&st->ctrl.est, st->y_seen, fresh, st->act.u_prev, &p->eo);
         z_in = p->eo.z_hat;
         w_in = p->eo.w_hat;
     } else {
@@ -281,7 +292,7 @@ static void fsmc_sim_log_(fsmc_sim_state_ *st, const fsmc_sim_run_t *run,
     v[FSMC_SIG_K] = p->c.k;
     v[FSMC_SIG_U_EQ] = p->c.u_eq;
     v[FSMC_SIG_U_SW] = p->c.u_sw;
-    v[FSMC_SIG_Z_MEAS] = has_est ? st->y_meas : (fsmc_real_t)NAN;
+    v[FSMC_SIG_Z_MEAS] = has_est ? st->y_seen : (fsmc_real_t)NAN;
     v[FSMC_SIG_Z_HAT] = p->eo.z_hat;
     v[FSMC_SIG_W_HAT] = p->eo.w_hat;
     v[FSMC_SIG_EST_INNOVATION] = p->eo.innovation;

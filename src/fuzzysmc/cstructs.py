@@ -168,6 +168,7 @@ def _realism(r: RunSpec, timing: Timing, with_estimator: bool, row: Any) -> dict
         row["sensor_decimation"] = sensor.decimation(timing.dt)
         row["sensor_bias"] = sensor.bias
         row["sensor_q"] = sensor.quantisation
+        row["sensor_delay_steps"] = sensor.delay_steps(timing.dt)
         parts["sensor_noise"] = sensor.draw_noise(r.seed, sensor.n_samples(n_steps, timing.dt))
     a = r.actuator
     row["deadband"] = a.deadband

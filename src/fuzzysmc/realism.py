@@ -79,6 +79,7 @@ class RealismBatch:
 
         # Sensor -------------------------------------------------------------------------------------
         self.with_sensor = with_estimator
+        self.any_delay = False
         if not with_estimator:
             for i, r in enumerate(runs):
                 if r.sensor is not None:
@@ -99,6 +100,11 @@ class RealismBatch:
                 self.sensor_noise[i, : len(a)] = a
             self.sensor_bias = np.array([s.bias for s in sensors], dtype=np.float64)
             self.sensor_q = np.array([s.quantisation for s in sensors], dtype=np.float64)
+            self.delay = np.array([s.delay_steps(timing.dt) for s in sensors], dtype=np.int64)
+            self.any_delay = bool(np.any(self.delay > 0))
+            if self.any_delay:  # the delay line: step m's held reading at [m % cap]
+                self._cap = int(np.max(self.delay)) + 1
+                self._line = np.zeros((self._cap, n))
 
         # Thruster curve ------------------------------------------------------------------------------
         self.deadband = np.array([r.actuator.deadband for r in runs], dtype=np.float64)
@@ -197,6 +203,9 @@ class RealismBatch:
             self.sensor_noise = self.sensor_noise[0].tolist()
             self.sensor_bias = float(self.sensor_bias[0])  # type: ignore[assignment]
             self.sensor_q = float(self.sensor_q[0])  # type: ignore[assignment]
+            self.delay = int(self.delay[0])  # type: ignore[assignment]
+            if self.any_delay:
+                self._line = [0.0] * self._cap  # type: ignore[assignment]
         self.deadband = float(self.deadband[0])  # type: ignore[assignment]
         if self.any_waves:
             self.wave_amp, self.wave_omega = self.wave_amp[0], self.wave_omega[0]
@@ -224,6 +233,21 @@ class RealismBatch:
         raw = z + self.sensor_bias + noise
         y = xp.where(fresh, quantise(raw, self.sensor_q), y_prev)
         return Reading(y, fresh)
+
+    def delayed(self, k: int, now: Reading) -> Reading:
+        """What the estimator gets at control step ``k`` (only when :attr:`any_delay`): the held
+        reading of step ``k - d`` (of step 0 while ``k < d``), fresh where step ``k - d >= 0`` took a
+        sample (:mod:`fuzzysmc.plants.sensors`); ``now`` is step ``k``'s :meth:`measure`."""
+        d, cap = self.delay, self._cap
+        if self.xp.scalar:
+            self._line[k % cap] = now.y
+            m = k - d if k >= d else 0
+            fresh_now = k >= d and (k - d) % self.decimation == 0
+            return Reading(self._line[m % cap], fresh_now)
+        self._line[k % cap] = now.y
+        m = np.where(k >= d, k - d, 0)
+        fresh = (k >= d) & ((k - d) % self.decimation == 0)
+        return Reading(self._line[m % cap, self.rows], fresh)
 
     def thrust(self, u_s: FloatArray, k: int = 0) -> FloatArray:
         """Produced thrust (N) at control step ``k``: dead-band, then command-to-thrust map, then

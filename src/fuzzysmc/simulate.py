@@ -52,8 +52,8 @@ __all__ = [
     "simulate_runs",
 ]
 
-#: Traces added when an estimator runs: ``z_meas`` (the held sensor reading, m), ``z_hat`` (m) and
-#: ``w_hat`` (m/s), the estimates the controller acted on. A batch with a current also logs
+#: Traces added when an estimator runs: ``z_meas`` (the held reading the estimator got, m),
+#: ``z_hat`` (m) and ``w_hat`` (m/s), the estimates the controller acted on. A batch with a current also logs
 #: ``current`` (the vertical current at ``t_k``, m/s).
 ESTIMATION_TRACE_NAMES: tuple[str, ...] = ("z_meas", "z_hat", "w_hat")
 
@@ -403,8 +403,10 @@ def _command(
     if estimator is not None:
         reading = b.ext.measure(k, z, y_meas)
         y_meas = reading.y
-        z_in, w_in, est_sig = estimator.update(y_meas, reading.fresh, u_prev)
-        b.log.trace("z_meas", k, y_meas)
+        if b.ext.any_delay:  # the transport delay (fuzzysmc.plants.sensors)
+            reading = b.ext.delayed(k, reading)
+        z_in, w_in, est_sig = estimator.update(reading.y, reading.fresh, u_prev)
+        b.log.trace("z_meas", k, reading.y)
         b.log.trace("z_hat", k, z_in)
         b.log.trace("w_hat", k, w_in)
         sig = dict(est_sig)

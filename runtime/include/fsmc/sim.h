@@ -24,7 +24,7 @@
 #define FSMC_SIM_H
 
 /* The ABI version the Python binding checks (fsmc_sim_abi). */
-#define FSMC_SIM_ABI_VERSION 7
+#define FSMC_SIM_ABI_VERSION 8
 
 /* By concern: */
 #include "fsmc/sim_model.h"   /* references, plant, actuator, disturbance, integration */

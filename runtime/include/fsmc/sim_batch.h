@@ -65,6 +65,10 @@ typedef struct {
     int32_t decimate; /* traces keep samples k = 0, M, 2M, ... (M >= 1; 1 = full traces) */
 } fsmc_sim_cfg_t;
 
+/* The largest sensor transport delay, in control periods (fsmc_sim_run_t.sensor_delay_steps): the
+ * delay line is a fixed array in each run's state on the stack (no allocation). */
+#define FSMC_SIM_MAX_SENSOR_DELAY 1000
+
 /* One run: everything that may differ between the runs of a batch. */
 typedef struct {
     fsmc_plant_t plant;
@@ -83,6 +87,10 @@ typedef struct {
     fsmc_real_t sensor_q;             /* m, quantum (>= 0, 0 = none) */
     int64_t n_sensor_noise;           /* 0 = noise-free; else >= (n_steps - 1)/decimation + 1 */
     const fsmc_real_t *sensor_noise;  /* m, pre-drawn noise_std * standard_normal */
+    int64_t sensor_delay_steps;       /* transport delay, control periods (0 ..
+                                       * FSMC_SIM_MAX_SENSOR_DELAY): the estimator at step k gets
+                                       * the reading of step k - d (that of step 0 while k < d),
+                                       * fresh when step k - d >= 0 took a sample */
     /* thruster: dead-band, then the command-to-thrust map (n_map = 0: none) */
     fsmc_real_t deadband;             /* N (>= 0) */
     int64_t n_map;                    /* breakpoints */
@@ -131,7 +139,7 @@ typedef enum {
     FSMC_SIG_K,       /* N */
     FSMC_SIG_U_EQ,    /* N */
     FSMC_SIG_U_SW,    /* N */
-    FSMC_SIG_Z_MEAS,  /* m, held sensor reading (estimator batches; else NaN) */
+    FSMC_SIG_Z_MEAS,  /* m, held reading the estimator got, after any delay (else NaN) */
     FSMC_SIG_Z_HAT,   /* m, estimate the controller acted on */
     FSMC_SIG_W_HAT,   /* m/s */
     FSMC_SIG_EST_INNOVATION, /* m, NaN between samples */

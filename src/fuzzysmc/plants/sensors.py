@@ -10,6 +10,11 @@ with ``j = k // decimation`` the sample index and ``ν_j`` standard normal numbe
 the disturbance noise and stays unchanged). The algorithm is the contract of ``docs/architecture.md``
 ("Realism extensions"); the defaults are discussed in ``docs/assumptions.md``.
 
+A transport ``delay`` (s; sensor, filter and link latency) is a whole number of control periods
+``d = round(delay / dt)`` (:meth:`DepthSensor.delay_steps`, at most :data:`MAX_DELAY_STEPS`): the
+estimator at step ``k`` gets the held reading of step ``k - d`` (that of step 0 while ``k < d``), fresh
+when step ``k - d >= 0`` took a sample. ``delay = 0`` is the sensor without it, bit for bit.
+
 Defaults describe a small-AUV pressure sensor of the MS5837-30BA class: 0.2 mbar resolution (2 mm of sea
 water, the quantum ``q``) and about 1 cm of effective noise once the sensor, its mounting and the flow
 around the hull are counted (TE Connectivity MS5837-30BA data sheet; the noise is our estimate).
@@ -28,10 +33,21 @@ from fuzzysmc.xp import namespace
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["SENSOR_STREAM", "DepthSensor", "decimation", "quantise"]
+__all__ = [
+    "MAX_DELAY_STEPS",
+    "SENSOR_STREAM",
+    "DepthSensor",
+    "decimation",
+    "delay_steps",
+    "quantise",
+]
 
 #: ``default_rng([seed, SENSOR_STREAM])`` draws the sensor noise of a run.
 SENSOR_STREAM = 1
+
+#: The largest transport delay in control periods, ``FSMC_SIM_MAX_SENSOR_DELAY`` of the C runtime
+#: (``fsmc/sim_batch.h``: its delay line is a fixed array), enforced for both backends alike.
+MAX_DELAY_STEPS = 1000
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,6 +65,9 @@ class DepthSensor:
         Constant offset added to every sample (m), e.g. an atmospheric-pressure or density error.
     quantisation
         Resolution ``q`` of the reading (m); ``0`` for none.
+    delay
+        Transport delay from the sample to the estimator (s, >= 0): a whole number of control
+        periods (module docstring); ``0`` for none.
 
     Examples
     --------
@@ -64,6 +83,7 @@ class DepthSensor:
     noise_std: float = 0.01  # m
     bias: float = 0.0  # m
     quantisation: float = 0.002  # m, 0.2 mbar of sea water
+    delay: float = 0.0  # s, transport delay
 
     def __post_init__(self) -> None:
         own = "DepthSensor"
@@ -72,10 +92,18 @@ class DepthSensor:
         require(own, "noise_std", sd, finite(sd) and sd >= 0.0, "finite and >= 0")
         require(own, "bias", self.bias, finite(self.bias), "finite")
         require(own, "quantisation", q, finite(q) and q >= 0.0, "finite and >= 0")
+        require(
+            own, "delay", self.delay, finite(self.delay) and self.delay >= 0.0, "finite and >= 0"
+        )
 
     def decimation(self, dt: float) -> int:
         """Control periods per sample; raises ``ValueError`` unless ``1/rate`` is a multiple of ``dt``."""
         return decimation(self.rate, dt)
+
+    def delay_steps(self, dt: float) -> int:
+        """The delay in control periods, ``round(delay / dt)``; raises ``ValueError`` above
+        :data:`MAX_DELAY_STEPS`."""
+        return delay_steps(self.delay, dt)
 
     @property
     def measurement_std(self) -> float:
@@ -117,6 +145,28 @@ def decimation(rate: float, dt: float) -> int:
             f"integer multiple of the control period simulation.dt = {dt!r} s"
         )
     return n
+
+
+def delay_steps(delay: float, dt: float) -> int:
+    """``round(delay / dt)`` (half up) for a delay (s) and control period (s).
+
+    Raises
+    ------
+    ValueError
+        When that exceeds :data:`MAX_DELAY_STEPS`.
+
+    Examples
+    --------
+    >>> delay_steps(0.15, 0.05), delay_steps(0.15, 0.01), delay_steps(0.0, 0.05)
+    (3, 15, 0)
+    """
+    n = math.floor(delay / dt + 0.5)
+    if n > MAX_DELAY_STEPS:
+        raise ValueError(
+            f"sensor.delay = {delay!r} s is {n} control periods of simulation.dt = {dt!r} s; "
+            f"at most {MAX_DELAY_STEPS} are simulated (FSMC_SIM_MAX_SENSOR_DELAY)"
+        )
+    return int(n)
 
 
 def quantise(x: FloatArray, q: FloatArray) -> FloatArray:

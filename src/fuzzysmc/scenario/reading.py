@@ -14,7 +14,7 @@ from fuzzysmc.fuzzy.io.tuner import tuner_table
 from fuzzysmc.plants.actuator import Actuator
 from fuzzysmc.plants.depth import DepthPlant
 from fuzzysmc.plants.disturbance import Disturbance
-from fuzzysmc.plants.sensors import DepthSensor, decimation
+from fuzzysmc.plants.sensors import DepthSensor, decimation, delay_steps
 from fuzzysmc.scenario.kinds import KINDS, TUNERS, ControllerSpec
 from fuzzysmc.scenario.schema import (
     CONTROLLER_FIELDS,
@@ -80,6 +80,10 @@ def check_realism(
             decimation(sensor.rate, timing.dt)
         except ValueError as exc:
             problems.append(f"sensor.rate: {exc}")
+        try:
+            delay_steps(sensor.delay, timing.dt)
+        except ValueError as exc:
+            problems.append(f"sensor.delay: {exc}")
         if estimator.kind == "none":
             problems.append(
                 "estimator.kind: a [sensor] needs an estimator of the heave velocity "

@@ -384,6 +384,11 @@ SENSOR_FIELDS: dict[str, Field] = {
     "noise_std": _nonneg("m", "standard deviation of the white measurement noise"),
     "bias": _any("m", "constant offset added to every sample"),
     "quantisation": _nonneg("m", "resolution of the reading; 0 for none"),
+    "delay": _nonneg(
+        "s",
+        "transport delay from the sample to the estimator (sensor, filter and link), rounded to "
+        "whole control periods; 0 for none",
+    ),
 }
 ESTIMATOR_KIND = _choice(
     "velocity estimator: none (the true velocity), difference, levant, kalman, model",
