@@ -6,13 +6,15 @@ is a step of ``dz`` (10 m and 1 m) with the plant's net weight ``W - B`` off the
 window; in the window the case must keep ``|z - z_final| <= 0.05 m`` (settled into ±5 cm), a mean
 error within ±0.02 m, and at most 30 thrust reversals per minute
 (:func:`fuzzysmc.metrics.thrust_reversals` over the window). The criteria are those of
-docs/vehicles.md, "Designing for the rate it flies".
+docs/vehicles.md, "Designing for the rate it flies". The loop is simulated as designed for: 20 Hz
+control, the 10 Hz sensor and its 0.15 s transport delay (``[sensor] delay``), the Kalman filter.
 
 Usage::
 
     python scripts/hold_acceptance.py              # the table: before (100 Hz design) / after
     python scripts/hold_acceptance.py --controller smc
     python scripts/hold_acceptance.py --curve      # the thrusters on the vehicle's T200 curve
+    python scripts/hold_acceptance.py --no-delay   # the sensor without its transport delay
 """
 
 from __future__ import annotations
@@ -103,13 +105,13 @@ def measure_all(sc: Scenario, backend: str = "c") -> list[Case]:
 
 
 def at_rate(text: str, loop: Loop = GOAL) -> Scenario:
-    """A scenario flown at ``loop``'s rates with the shipped sensor and ``loop``'s estimator
-    (what the 100 Hz design on the true state meets in the water)."""
+    """A scenario flown at ``loop``'s rates with the shipped sensor, ``loop``'s delay and its
+    estimator (what the 100 Hz design on the true state meets in the water)."""
     sc = parse_scenario(text, source="at_rate")
     dt = loop.period
     substeps = max(1, math.ceil(dt / 0.001 - 1e-9))
     sim = dataclasses.replace(sc.simulation, dt=dt, substeps=substeps)
-    sensor = fuzzysmc.DepthSensor(rate=loop.sensor_hz, noise_std=loop.noise_std)
+    sensor = fuzzysmc.DepthSensor(rate=loop.sensor_hz, noise_std=loop.noise_std, delay=loop.delay)
     est = dataclasses.replace(sc.estimator, kind=loop.estimator)
     return dataclasses.replace(sc, simulation=sim, sensor=sensor, estimator=est)
 
@@ -131,17 +133,31 @@ def table(rows: Sequence[tuple[str, list[Case]]]) -> str:
     return "\n".join(out)
 
 
+def designs(controller: str, *, curve: bool, delay: bool = True) -> tuple[Scenario, Scenario]:
+    """The 100 Hz design flown at :data:`GOAL`'s rates, and the design for :data:`GOAL`; on the
+    vehicle's T200 curve (``curve``) or its linear map, with the sensor's 0.15 s delay simulated
+    or not (``delay``)."""
+    loop = GOAL if delay else dataclasses.replace(GOAL, delay=0.0)
+    extra = '\n[actuator]\ncurve = "vehicle"\n' if curve else ""
+    before = at_rate(design("bluerov2_heavy", controller=controller).text + extra, loop)
+    after = design("bluerov2_heavy", controller=controller, loop=GOAL, linear_map=not curve)
+    sc = after.scenario
+    if not delay and sc.sensor is not None:
+        sc = dataclasses.replace(sc, sensor=dataclasses.replace(sc.sensor, delay=0.0))
+    return before, sc
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--controller", default="fsmc_all")
     p.add_argument(
         "--curve", action="store_true", help="fly the vehicle's thruster curve (actuator.curve)"
     )
+    p.add_argument(
+        "--no-delay", action="store_true", help="simulate the sensor without its 0.15 s delay"
+    )
     args = p.parse_args(argv)
-    extra = '\n[actuator]\ncurve = "vehicle"\n' if args.curve else ""
-    before = at_rate(design("bluerov2_heavy", controller=args.controller).text + extra)
-    text = design("bluerov2_heavy", controller=args.controller, loop=GOAL).text + extra
-    after = parse_scenario(text, source="after")
+    before, after = designs(args.controller, curve=args.curve, delay=not args.no_delay)
     rows = [
         (f"100 Hz design ({args.controller})", measure_all(before)),
         (f"--rate 20 --sensor-rate 10 --delay 0.15 ({args.controller})", measure_all(after)),

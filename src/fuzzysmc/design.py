@@ -35,6 +35,11 @@ A vehicle with ideal thrusters (the ``paper`` vehicle) has no terminal-speed lim
   longer depends on the step size;
 * **hitting gain**: the Theorem 1 gain as above plus the wider dead-band edge (outside the layer
   the bias estimate is frozen, so the switching term alone must cross the dead-band);
+* **thrusters**: a vehicle that names a measured curve is designed for it at the battery's nominal
+  voltage and the scenario flies it (:mod:`fuzzysmc.design_curve`: full thrust, the allocation's
+  edge, the blend that keeps the layer's thrust noise inside the dead-band); ``linear_map`` keeps
+  the linear map;
+* **delay**: written into the ``[sensor]`` table, so the simulation applies it;
 * **boundary layer**: inside the layer the law is linear with loop gain ``g = K_max / (m φ)``; the
   effective delay ``τ`` keeps it stable with margin when ``g τ <= 1/2``, so ``φ >= 2 K_max τ / m``
   (``K_max`` the largest hitting gain the law applies), and the estimator's noise stays inside it
@@ -58,8 +63,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from fuzzysmc.design_curve import QUIET_SIGMAS, curve_thrusters, quiet_blend
 from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
 from fuzzysmc.plants.heave import terminal_speed_n
+from fuzzysmc.plants.sensors import delay_steps
 from fuzzysmc.scenario import Scenario, parse_scenario
 from fuzzysmc.theorem import GainCheck, check_gain
 from fuzzysmc.vehicles import Vehicle, load_vehicle
@@ -121,6 +128,7 @@ def design(
     water: str | float | None = None,
     loop: Loop | None = None,
     band: float = DEFAULT_BAND,
+    linear_map: bool = False,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -144,6 +152,10 @@ def design(
         design above.
     band
         The depth band (m) to hold, checked against the loop's quasi-sliding band.
+    linear_map
+        With ``loop``, design for (and fly) the linear thrust map even when the vehicle names a
+        measured thruster curve; by default such a vehicle is designed for its curve at the
+        battery's nominal voltage and the scenario flies it (``[actuator] curve = "vehicle"``).
 
     Raises
     ------
@@ -165,7 +177,7 @@ def design(
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
     if loop is not None:
-        return _design_for_loop(v, vehicle, step, controller, name, water, loop, band)
+        return _design_for_loop(v, vehicle, step, controller, name, water, loop, band, linear_map)
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -318,6 +330,7 @@ def _design_for_loop(
     water: str | float | None,
     loop: Loop,
     band: float,
+    linear_map: bool,
 ) -> Design:
     """The design for the rate it flies (module docstring, second list)."""
     ref_name = vehicle if isinstance(vehicle, str) else v.name
@@ -327,21 +340,47 @@ def _design_for_loop(
             f"--rate: {v.name} has ideal thrusters; the rate-aware design needs thrust limits"
         )
     m = v.mass  # kg, added mass included
+    gain_tuned = controller in ("fsmc_gain", "fsmc_all")
+    tau = loop.effective_delay
+    sigma_w = estimator_noise(loop)
+    phi_noise = NOISE_SIGMAS * sigma_w
+    eta = 0.05  # m/s^2, the default sliding margin (controller.eta)
+
+    def layer(edge: float, down: float) -> tuple[float, float, float, float, float]:
+        """``(K_req, K, K_max, φ_delay, φ)`` of the design whose gain adds ``edge`` (N)."""
+        k_req = 3.0 * DISTURBANCE_FRACTION * down + m * eta  # 3 sigma + m eta
+        k = GAIN_FACTOR * k_req + edge
+        k_max = 2.0 * k if gain_tuned else k  # N, the largest gain singleton
+        phi_delay = k_max * tau / (LAYER_MARGIN * m)
+        return k_req, k, k_max, phi_delay, max(phi_delay, phi_noise, 0.01)
+
+    edge = v.thruster.deadband * max(down, up)  # N, the wider dead-band edge
+    edge_why = "the linear map's dead-band edge"
+    act_lines: list[str] = []
+    if v.curve != "linear" and not linear_map:  # its measured curve at the battery's voltage
+        down = curve_thrusters(v)[0]  # N, full thrust down (the blend does not change it)
+
+        def noise(e: float) -> float:  # N, the layer's thrust noise K sigma_w / phi
+            _, k_e, _, _, phi_e = layer(e, down)
+            return k_e * sigma_w / phi_e
+
+        blend, (down, up, edge) = quiet_blend(v, noise)
+        volts = v.battery_voltage
+        edge_why = f"the edge the {v.curve} allocation leaves at {volts:g} V"
+        act_lines = [
+            f"[actuator]  # the {v.n_thrusters} thrusters on the measured {v.curve} curve at the "
+            f"battery's {volts:g} V: {_g(down)} N down, {_g(up)} N up",
+            'curve = "vehicle"',
+            f"curve_blend = {_g(blend)}  # N per thruster: the allocation's dead zone {edge:.4g} N "
+            f"holds {QUIET_SIGMAS:g} x the layer's thrust noise K sigma_w / phi = "
+            f"{noise(edge):.4g} N (it rarely crosses zero while holding)",
+            "",
+        ]
     w_t = terminal_speed_n(down, v.d_l, v.d_q, v.net_weight)
     v_ref = SHAPE_SPEED * w_t  # m/s
     a_ref = SHAPE_ACCEL * down / m  # m/s^2
     sigma = DISTURBANCE_FRACTION * down
-    eta = 0.05  # m/s^2
-    k_req = 3.0 * sigma + m * eta
-    edge = v.thruster.deadband * max(down, up)  # N, the wider dead-band edge
-    k = GAIN_FACTOR * k_req + edge
-    gain_tuned = controller in ("fsmc_gain", "fsmc_all")
-    k_max = 2.0 * k if gain_tuned else k  # N, the largest gain singleton
-    tau = loop.effective_delay
-    sigma_w = estimator_noise(loop)
-    phi_delay = k_max * tau / (LAYER_MARGIN * m)
-    phi_noise = NOISE_SIGMAS * sigma_w
-    phi = max(phi_delay, phi_noise, 0.01)
+    k_req, k, k_max, phi_delay, phi = layer(edge, down)
     g = k_max / (m * phi)  # 1/s, the layer's loop gain
     lam = g / SLOPE_RATIO
     lam_max = 1.5 * lam
@@ -351,6 +390,7 @@ def _design_for_loop(
     sigma_z = depth_noise(loop)
     band_qs = 3.0 * sigma_z + k * loop.period / (m * lam) * step_frac  # m
     warnings = []
+    est = loop.estimator
     if band_qs > band:
         warnings.append(
             f"at {loop.rate:g} Hz the hold band 3 sigma_z + K T_c / (m lam) x min(1, K T_c / "
@@ -364,6 +404,11 @@ def _design_for_loop(
             f"(range [{b_lo:.4g}, {b_hi:.4g}] N)"
         )
         b_lo, b_hi = min(b_lo, 0.0), max(b_hi, 0.0)
+    if est == "none" and loop.delay > 0.0:
+        warnings.append(
+            f"--estimator none: the scenario flies the true state, so its --delay {loop.delay:g} s "
+            "is designed for but not simulated (a [sensor] carries the delay)"
+        )
     dt = loop.period
     substeps = max(1, math.ceil(dt / 0.001 - 1e-9))  # RK4 at 1 kHz or finer
     hold = max(1, round(0.1 / dt)) * dt  # s, the disturbance hold nearest 0.1 s
@@ -372,7 +417,6 @@ def _design_for_loop(
     kind = "smc" if controller == "smc" else "fsmc"
     e_rng, ed_rng = v_ref / lam, v_ref
     name = name or f"design_{v.name}_{controller}"
-    est = loop.estimator
     lines = [
         f"# Starting design of `{controller}` for a {step:g} m step of `{v.name}` at "
         f"{loop.rate:g} Hz",
@@ -390,6 +434,7 @@ def _design_for_loop(
         "z0 = 0.0  # m, at the surface",
         "w0 = 0.0  # m/s",
         "",
+        *act_lines,
         "[disturbance]",
         f"sigma = {_g(sigma)}  # N, {DISTURBANCE_FRACTION:g} of the full thrust {_g(down)} N",
         f"hold = {_g(hold)}  # s, the whole number of control periods nearest 0.1 s",
@@ -410,7 +455,7 @@ def _design_for_loop(
         f'kind = "{kind}"',
         f"# Theorem 1 with the vehicle's own model: K >= delta + m eta = 3 sigma + {_g(m)} kg "
         f"* {eta:g} m/s^2 = {k_req:.4g} N",
-        f"k = {_g(k)}  # N, {GAIN_FACTOR:g} x the bound + the dead-band edge {edge:.4g} N "
+        f"k = {_g(k)}  # N, {GAIN_FACTOR:g} x the bound + {edge_why} {edge:.4g} N "
         "(outside the layer the bias estimate waits: the switching term alone crosses the band)"
         + (f"; the gain tuner reaches K_max = 2 K = {_g(k_max)} N" if gain_tuned else ""),
         f"# effective delay tau = T_c/2 + T_s/2 + delay = {_g(0.5 * dt)} + "
@@ -442,6 +487,8 @@ def _design_for_loop(
             f"rate = {_g(loop.sensor_hz)}  # Hz",
             f"noise_std = {_g(loop.noise_std)}  # m",
             f"quantisation = {_g(loop.quantisation)}  # m",
+            f"delay = {_g(loop.delay)}  # s, the transport delay (sensor, filter, link), simulated "
+            f"as {delay_steps(loop.delay, dt)} control periods",
             "",
             "[estimator]",
             f'kind = "{est}"',

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzysmc.estimators import ca_process_noise
+from fuzzysmc.plants.sensors import MAX_DELAY_STEPS
 
 __all__ = ["DESIGN_ESTIMATORS", "Loop", "LoopError", "depth_noise", "estimator_noise"]
 
@@ -63,6 +64,11 @@ class Loop:
             )
         if not (math.isfinite(self.delay) and self.delay >= 0.0):
             raise LoopError(f"--delay: must be finite and >= 0 s, got {self.delay!r}")
+        if math.floor(self.delay * self.rate + 0.5) > MAX_DELAY_STEPS:
+            raise LoopError(
+                f"--delay: {self.delay!r} s is more than the {MAX_DELAY_STEPS} control periods "
+                f"at --rate {self.rate:g} Hz the simulator's delay line holds"
+            )
         if self.estimator not in DESIGN_ESTIMATORS:
             raise LoopError(
                 f"--estimator: expected one of {', '.join(DESIGN_ESTIMATORS)}, "

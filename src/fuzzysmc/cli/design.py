@@ -84,6 +84,12 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="M",
         help=f"depth band to hold, checked against the rate (default {DEFAULT_BAND:g} m)",
     )
+    loop.add_argument(
+        "--linear-map",
+        action="store_true",
+        help="design for the linear thrust map even when the vehicle names a measured curve "
+        "(default: its curve at the battery's nominal voltage, flown by the scenario)",
+    )
     p.add_argument("--out", type=Path, default=None, metavar="FILE", help="scenario TOML to write")
     add_force(p)
     p.set_defaults(func=cmd_design)
@@ -122,6 +128,7 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             water=_water(args),
             loop=_loop(args),
             band=args.band,
+            linear_map=args.linear_map,
         )
     except (DesignError, LoopError, VehicleError) as exc:
         for line in getattr(exc, "problems", None) or [str(exc)]:
