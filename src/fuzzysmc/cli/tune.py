@@ -72,6 +72,30 @@ def _common(p: argparse.ArgumentParser) -> None:
         help="optimiser (default: cmaes, nsga2 with several objectives)",
     )
     p.add_argument("--popsize", type=int, default=None, metavar="P", help="population size")
+    p.add_argument(
+        "--restarts",
+        type=int,
+        default=0,
+        metavar="N",
+        help="IPOP restarts of CMA-ES: a stopped run starts again with twice the population, at "
+        "most N times (default: 0)",
+    )
+    p.add_argument(
+        "--replicates",
+        type=int,
+        default=1,
+        metavar="R",
+        help="tune R times with optimiser seeds S..S+R-1 on the same runs (DIR/rep-NN); results as "
+        "median and IQR over replicates (default: 1, no rep-NN directories)",
+    )
+    p.add_argument(
+        "--mismatch",
+        default=None,
+        metavar="NAME",
+        help="model uncertainty of the sampled runs: 'standard' (mass, d_q, d_l +-30 %%, W - B "
+        "+-5 N, thrust +-15 %%, lag, sensor rate and noise) or 'none' (default: the scenario's "
+        "[montecarlo.vary.mismatch])",
+    )
     add_workers(
         p,
         type=int,
@@ -117,6 +141,14 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="the controller kind to tune (smc, fsmc, pid, ...: an unknown kind lists them all)",
     )
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+    p.add_argument(
+        "--warm-start",
+        default=None,
+        metavar="TOML",
+        help="with --controller fsmc: start at the fuzzy controller equal to the smc of this "
+        "scenario file (a tuned.toml of 'tune --controller smc'); the result is never worse on "
+        "training than that smc",
+    )
     _common(p)
     p.set_defaults(func=cmd_tune)
 
@@ -139,6 +171,19 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     q.add_argument("--scenarios", default=None, metavar="A,B", help="suite scenario keys")
     q.add_argument("--controllers", default=None, metavar="A,B", help="controller kinds")
     q.add_argument(
+        "--tasks",
+        default="step10",
+        metavar="A,B",
+        help="what each scenario's vehicle is asked to do: step10 (the scenario), small_steps "
+        "(0.5-2 m through the shaped reference), tug (hold 5 m through a step in W - B); "
+        "default: step10",
+    )
+    q.add_argument(
+        "--warm-start",
+        action="store_true",
+        help="start each fsmc at the fuzzy controller equal to the same replicate's tuned smc",
+    )
+    q.add_argument(
         "--vehicles",
         default=None,
         metavar="A,B",
@@ -158,6 +203,8 @@ def _report(err: TextIO, exc: BaseException) -> int:
 
 
 def _checks(args: argparse.Namespace) -> None:
+    from fuzzysmc.montecarlo.mismatch import PRESETS
+
     bad = []
     if args.budget is not None and args.budget < 2:
         bad.append(f"--budget: must be >= 2, got {args.budget}")
@@ -169,6 +216,12 @@ def _checks(args: argparse.Namespace) -> None:
         bad.append(f"--workers: must be >= 0, got {args.workers}")
     if args.popsize is not None and args.popsize < 2:
         bad.append(f"--popsize: must be >= 2, got {args.popsize}")
+    if args.restarts < 0:
+        bad.append(f"--restarts: must be >= 0, got {args.restarts}")
+    if args.replicates < 1:
+        bad.append(f"--replicates: must be >= 1, got {args.replicates}")
+    if args.mismatch is not None and args.mismatch not in PRESETS:
+        bad.append(f"--mismatch: unknown {args.mismatch!r} (known: {', '.join(PRESETS)})")
     if bad:
         raise CommandError(*bad)
 
@@ -190,13 +243,15 @@ def _interrupted(args: argparse.Namespace, err: TextIO) -> int:
 
 def cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc tune``."""
+    from fuzzysmc.montecarlo.mismatch import PRESETS
     from fuzzysmc.scenario import ScenarioError, load_scenario
-    from fuzzysmc.tune import TuneDirError, make_problem, tune
+    from fuzzysmc.tune import TuneDirError, make_problem, tune, tune_replicated
     from fuzzysmc.tune.engine import TuneInputError
 
     try:
         _checks(args)
         sc = load_scenario(args.scenario)
+        warm = None if args.warm_start is None else load_scenario(args.warm_start).controller
         problem = make_problem(
             sc,
             args.controller,
@@ -207,26 +262,44 @@ def cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             seed=args.seed,
             backend=args.backend,
             source=args.scenario,
+            mismatch="scenario" if args.mismatch is None else PRESETS[args.mismatch],
+            warm_start=warm,
         )
         spec = sc.tune
         method = args.method or (spec.method if spec and spec.method else None)
         method = method or ("nsga2" if len(problem.objectives) > 1 else "cmaes")
         budget = args.budget or (spec.budget if spec and spec.budget else 200)
         seed = args.seed if args.seed is not None else (spec.seed if spec and spec.seed else 0)
-        _, summary = tune(
-            problem,
-            args.out,
-            budget=budget,
-            method=method,
-            seed=seed,
-            workers=0 if args.workers is None and args.scheduler is None else args.workers,
-            scheduler=args.scheduler,
-            resume=args.resume,
-            popsize=args.popsize,
-            progress=True,
-            progress_stream=err if err is not None else sys.stderr,
-            figures=not args.no_figures,
-        )
+        opts: dict[str, Any] = {
+            "budget": budget,
+            "method": method,
+            "workers": 0 if args.workers is None and args.scheduler is None else args.workers,
+            "scheduler": args.scheduler,
+            "resume": args.resume,
+            "popsize": args.popsize,
+            "progress": True,
+            "progress_stream": err if err is not None else sys.stderr,
+            "restarts": args.restarts,
+        }
+        if args.replicates > 1:
+            data = tune_replicated(
+                problem,
+                args.out,
+                replicates=args.replicates,
+                seed=seed,
+                figures=not args.no_figures,
+                **opts,
+            )
+            d = data["replicates"][sc.name]["kinds"][problem.kind]
+            med = d["val_objective"]["median"]
+            out.write(
+                f"tuned {problem.kind} on {sc.name}, {args.replicates} replicates: "
+                f"{problem.objectives[0].text} median {d['train_objective']['median']:.6g} "
+                f"(training), {'n/a' if med is None else f'{med:.6g}'} (validation); "
+                f"{args.out}/replicates.md\n"
+            )
+            return EXIT_OK
+        _, summary = tune(problem, args.out, seed=seed, figures=not args.no_figures, **opts)
     except (ScenarioError, TuneDirError, TuneInputError, CommandError) as exc:
         return _report(err, exc)
     except KeyboardInterrupt:
@@ -243,6 +316,7 @@ def cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def cmd_tune_suite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc tune-suite``."""
+    from fuzzysmc.montecarlo.mismatch import PRESETS
     from fuzzysmc.scenario import ScenarioError
     from fuzzysmc.tune import TuneDirError
     from fuzzysmc.tune.engine import TuneInputError
@@ -268,6 +342,11 @@ def cmd_tune_suite(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             popsize=args.popsize,
             backend=args.backend,
             progress_stream=err,
+            replicates=args.replicates,
+            mismatch="scenario" if args.mismatch is None else PRESETS[args.mismatch],
+            warm_start=args.warm_start,
+            restarts=args.restarts,
+            tasks=args.tasks.split(","),
         )
     except (ScenarioError, TuneDirError, TuneInputError, CommandError) as exc:
         return _report(err, exc)

@@ -32,6 +32,9 @@ from typing import Any
 import numpy as np
 
 from fuzzysmc.api import resolve_backend
+from fuzzysmc.montecarlo.mismatch import apply as apply_mismatch
+from fuzzysmc.montecarlo.mismatch import draw as draw_mismatch
+from fuzzysmc.plants.sensors import decimation
 from fuzzysmc.scenario import ControllerSpec, Scenario, ScenarioError, scenario_to_dict
 from fuzzysmc.scenario.montecarlo import (
     NAME_PATTERN,
@@ -107,9 +110,11 @@ class SampledRun:
     run: int
     values: Mapping[str, float]
     seed: int
+    mismatch: Mapping[str, float] = field(default_factory=dict)  # the true vehicle's draws
 
     def apply(self, base: Scenario, controller: ControllerSpec, name: str) -> Scenario:
-        """The scenario of this run with ``controller`` (no ``[montecarlo]`` section)."""
+        """The scenario of this run with ``controller`` (no ``[montecarlo]`` section); its
+        :attr:`mismatch` moves the true vehicle, never the controller's nominal model."""
         v = self.values
         plant = replace(
             base.plant,
@@ -128,7 +133,7 @@ class SampledRun:
             base.disturbance, sigma=v["disturbance.sigma"], bias=v["disturbance.bias"]
         )
         actuator = replace(base.actuator, thrust_max=v["actuator.thrust_max"])
-        return replace(
+        out = replace(
             base,
             name=f"{base.name}-run{self.run}-{name}",
             description=f"run {self.run} of Monte Carlo study {base.name!r}, controller {name!r}",
@@ -140,6 +145,7 @@ class SampledRun:
             controller=controller,
             montecarlo=None,
         )
+        return apply_mismatch(out, self.mismatch)
 
 
 def _plant_draw(
@@ -249,7 +255,7 @@ class Study:
         if run < 0:
             raise IndexError(f"run ids are >= 0, got {run}")
         ss = run_seed_sequence(self.seed, run)
-        param_ss, noise_ss = ss.spawn(2)
+        param_ss, noise_ss, mismatch_ss = ss.spawn(3)  # the first two as with spawn(2)
         u = np.random.default_rng(param_ss).random(N_SLOTS).tolist()
         b = self.base
         vary = self.vary
@@ -309,7 +315,8 @@ class Study:
             "disturbance.bias": bias,
             "actuator.thrust_max": thrust,
         }
-        return SampledRun(run=run, values=values, seed=seed)
+        drawn = {} if vary.mismatch is None else draw_mismatch(vary.mismatch, mismatch_ss)
+        return SampledRun(run=run, values=values, seed=seed, mismatch=drawn)
 
     def run_scenario(self, run: int, controller: str | None = None) -> Scenario:
         """The scenario of run ``run`` with one controller (default: the baseline); ``fuzzysmc run``
@@ -330,6 +337,21 @@ def _check_vary(vary: VarySpec, base: Scenario) -> list[str]:
         var: PlantVariation | None = getattr(vary, name)
         if var is not None and var.profile == "sine" and var.low == var.high:
             problems.append(f"montecarlo.vary.{name}.profile: 'sine' needs low < high")
+    rate = vary.mismatch.sensor_rate if vary.mismatch is not None else None
+    if rate is not None:
+        dt = base.simulation.dt
+        rates = rate.values or (rate.low, rate.high)
+        if rate.kind == "uniform" and rate.low < rate.high:
+            problems.append(
+                "montecarlo.vary.mismatch.sensor_rate: a sample period must be a multiple of "
+                f"simulation.dt = {dt:g} s; give a value or {{ values = [...] }}, not a range"
+            )
+        for hz in rates:
+            try:
+                decimation(hz, dt)
+            except ValueError as exc:
+                problems.append(f"montecarlo.vary.mismatch.sensor_rate: {exc}")
+                break
     return problems
 
 

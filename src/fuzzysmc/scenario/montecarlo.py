@@ -35,6 +35,8 @@ from fuzzysmc.scenario.writing import controller_to_dict
 __all__ = [
     "BootstrapSpec",
     "FailureSpec",
+    "MISMATCH_FIELDS",
+    "MismatchSpec",
     "MonteCarloSpec",
     "PlantVariation",
     "Range",
@@ -140,6 +142,60 @@ class PlantVariation:
 
 
 @dataclass(frozen=True, slots=True)
+class MismatchSpec:
+    """Model uncertainty (``[montecarlo.vary.mismatch]``): how far the true vehicle of a run is
+    from the design values, which the controller's ``[controller.nominal]`` model keeps.
+
+    Each field is a :class:`Range` (``None``: no mismatch of that quantity), drawn once per run from
+    its own seed stream (``docs/montecarlo.md``) and applied on top of the other variations.
+
+    Parameters
+    ----------
+    mass, damping, linear_damping
+        Relative deviations ``x`` of the true mass (added mass included), quadratic damping
+        ``d_q`` and linear damping ``d_l``: the run's value is ``design * (1 + x)``.
+    net_weight
+        Offset (N) added to the net weight ``W - B`` (positive sinks).
+    thrust_scale
+        Relative deviation ``x`` of the produced thrust: ``(1 + x)`` times what the thruster
+        model gives (a command-to-thrust map; with a measured curve, the supply voltage).
+    tau
+        Thruster lag (s) added to the design's first-order time constant.
+    sensor_rate
+        The depth sensor's sample rate (Hz); its period must be a multiple of ``simulation.dt``.
+    sensor_noise
+        Relative deviation ``x`` of the sensor's noise standard deviation (the estimator's input):
+        ``noise_std * (1 + x)``.
+    """
+
+    mass: Range | None = None
+    damping: Range | None = None
+    linear_damping: Range | None = None
+    net_weight: Range | None = None
+    thrust_scale: Range | None = None
+    tau: Range | None = None
+    sensor_rate: Range | None = None
+    sensor_noise: Range | None = None
+
+    def to_toml(self) -> dict[str, Any]:
+        """The TOML form (only the quantities that are set)."""
+        return {n: r.to_toml() for n in MISMATCH_FIELDS if (r := getattr(self, n)) is not None}
+
+
+#: The quantities of :class:`MismatchSpec`, in slot order (stable: only append).
+MISMATCH_FIELDS: tuple[str, ...] = (
+    "mass",
+    "damping",
+    "linear_damping",
+    "net_weight",
+    "thrust_scale",
+    "tau",
+    "sensor_rate",
+    "sensor_noise",
+)
+
+
+@dataclass(frozen=True, slots=True)
 class VarySpec:
     """What differs between runs (``[montecarlo.vary]``); ``None`` keeps the scenario's value.
 
@@ -161,6 +217,8 @@ class VarySpec:
         ``"random"`` (down or up, each with probability 1/2).
     thrust_max
         Thrust saturation (N); ``inf`` allowed in a ``values`` list.
+    mismatch
+        Model uncertainty of the true vehicle (:class:`MismatchSpec`); ``None`` for none.
     """
 
     mass: PlantVariation | None = None
@@ -172,6 +230,7 @@ class VarySpec:
     depth_change: Range | None = None
     direction: Direction = "as_is"
     thrust_max: Range | None = None
+    mismatch: MismatchSpec | None = None
 
     def to_toml(self) -> dict[str, Any]:
         """The TOML form (only the keys that are set)."""
@@ -184,6 +243,8 @@ class VarySpec:
         out["direction"] = self.direction
         if self.thrust_max is not None:
             out["thrust_max"] = self.thrust_max.to_toml()
+        if self.mismatch is not None:
+            out["mismatch"] = self.mismatch.to_toml()
         return out
 
     def varied(self) -> tuple[str, ...]:
@@ -202,6 +263,10 @@ class VarySpec:
             out.append("seed")
         if self.direction == "random":
             out.append("direction")
+        for n in MISMATCH_FIELDS if self.mismatch is not None else ():
+            r = getattr(self.mismatch, n)
+            if r is not None and r.kind != "fixed" and (r.low < r.high or len(r.values) > 1):
+                out.append(f"mismatch.{n}")
         return tuple(out)
 
 
@@ -394,6 +459,7 @@ def _read_vary(r: Reader | None) -> VarySpec:
         "depth_change",
         "direction",
         "thrust_max",
+        "mismatch",
     )
     out = VarySpec(
         mass=_read_plant_variation(r, "mass", True, "kg"),
@@ -405,6 +471,26 @@ def _read_vary(r: Reader | None) -> VarySpec:
         depth_change=_read_range(r, "depth_change", lo=0.0, unit="m"),
         direction=r.choice("direction", "as_is", ("as_is", "down", "up", "random")),
         thrust_max=_read_range(r, "thrust_max", lo=0.0, lo_open=True, unit="N", allow_inf=True),
+        mismatch=_read_mismatch(r.table("mismatch")),
+    )
+    r.finish()
+    return out
+
+
+def _read_mismatch(r: Reader | None) -> MismatchSpec | None:
+    if r is None:
+        return None
+    r.expect(*MISMATCH_FIELDS)
+    rel = -0.99  # the smallest relative deviation: (1 + x) stays > 0
+    out = MismatchSpec(
+        mass=_read_range(r, "mass", lo=rel),
+        damping=_read_range(r, "damping", lo=rel),
+        linear_damping=_read_range(r, "linear_damping", lo=rel),
+        net_weight=_read_range(r, "net_weight", unit="N"),
+        thrust_scale=_read_range(r, "thrust_scale", lo=rel),
+        tau=_read_range(r, "tau", lo=0.0, unit="s"),
+        sensor_rate=_read_range(r, "sensor_rate", lo=0.0, lo_open=True, unit="Hz"),
+        sensor_noise=_read_range(r, "sensor_noise", lo=rel),
     )
     r.finish()
     return out

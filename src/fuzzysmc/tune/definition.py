@@ -7,7 +7,8 @@ from dataclasses import replace
 
 from fuzzysmc.montecarlo.sampling import make_study
 from fuzzysmc.scenario import KINDS, ControllerSpec, Scenario, ScenarioError
-from fuzzysmc.scenario.kinds import SPACES, TUNE_KINDS
+from fuzzysmc.scenario.kinds import SPACES, TUNE_KINDS, apply_values, current_values
+from fuzzysmc.scenario.montecarlo import MismatchSpec, MonteCarloSpec
 from fuzzysmc.scenario.tune import Constraint, Objective, parse_constraint, parse_objective
 from fuzzysmc.scenario.tunespace import restrict
 from fuzzysmc.suite.definition import suite_controllers
@@ -20,6 +21,7 @@ __all__ = [
     "DEFAULT_VALIDATION",
     "make_problem",
     "start_controller",
+    "warm_fsmc",
 ]
 
 DEFAULT_OBJECTIVE = "mean(iae)"
@@ -40,6 +42,32 @@ def start_controller(scenario: Scenario, kind: str) -> ControllerSpec:
     return spec
 
 
+def warm_fsmc(start: ControllerSpec, smc: ControllerSpec) -> ControllerSpec:
+    """The fuzzy controller ``start`` (kind ``fsmc``, all three tuners) made the plain SMC
+    ``smc``: every slope singleton ``smc.lam``, every gain singleton ``smc.k``, every intercept
+    singleton 0, ``phi`` the SMC's; its inputs, nominal model and conventions are ``start``'s.
+
+    The tuners then output constants, so the controller is the SMC (to rounding): a point of the
+    fuzzy controller's space (its increments at 0, below the searched bounds, which the start
+    keeps exactly: :meth:`~fuzzysmc.tune.problem.TuneProblem.values`).
+
+    Raises
+    ------
+    ScenarioError
+        ``smc`` is not of kind ``smc``, or ``start`` not an ``fsmc`` with all three tuners.
+    """
+    if smc.kind != "smc":
+        raise ScenarioError([f"--warm-start: needs a tuned smc controller, got kind {smc.kind!r}"])
+    if start.kind != "fsmc" or start.slope is None or start.intercept is None or start.gain is None:
+        raise ScenarioError(["--warm-start: only the fsmc controller with all three tuners"])
+    values = current_values(start, "fsmc")
+    for name in values:
+        if name.endswith((".d1", ".d2", ".d3", ".d4")) or name == "intercept.ps":
+            values[name] = 0.0
+    values.update({"phi": smc.phi, "slope.vs": smc.lam, "gain.s": smc.k})
+    return apply_values(start, "fsmc", values)
+
+
 def make_problem(
     scenario: Scenario,
     kind: str,
@@ -51,8 +79,15 @@ def make_problem(
     seed: int | None = None,
     backend: str | None = None,
     source: str = "",
+    mismatch: MismatchSpec | None | str = "scenario",
+    warm_start: ControllerSpec | None = None,
 ) -> TuneProblem:
     """Resolve the scenario's ``[tune]`` section and the command line's choices (which win).
+
+    ``mismatch`` declares the model uncertainty of the sampled runs
+    (``[montecarlo.vary.mismatch]``, :mod:`fuzzysmc.montecarlo.mismatch`): ``"scenario"`` keeps the
+    scenario's, ``None`` removes it, a spec replaces it. ``warm_start`` (a tuned ``smc``, for
+    ``kind = "fsmc"``) makes the start the fuzzy controller equal to that SMC (:func:`warm_fsmc`).
 
     Raises
     ------
@@ -102,6 +137,11 @@ def make_problem(
             )
         limit = min(c.limit for c in applied)
         base = replace(scenario, actuator=replace(scenario.actuator, thrust_max=limit))
+    if not isinstance(mismatch, str):
+        mc = base.montecarlo or MonteCarloSpec()
+        base = replace(base, montecarlo=replace(mc, vary=replace(mc.vary, mismatch=mismatch)))
+    if warm_start is not None and kind != "fsmc":
+        problems.append(f"--warm-start: only for --controller fsmc, not {kind!r}")
     if problems:
         raise ScenarioError(problems, source or scenario.name)
     root = seed if seed is not None else (spec.seed if spec and spec.seed is not None else None)
@@ -110,6 +150,8 @@ def make_problem(
     )
     overrides = dict(spec.space.get(kind, {})) if spec else {}
     start = start_controller(replace(base, tune=None), kind)
+    if warm_start is not None:
+        start = warm_fsmc(start, warm_start)
     if KINDS[kind].takes_tuners and any(
         i.terms is not None
         for t in (start.slope, start.intercept, start.gain)

@@ -184,14 +184,18 @@ def read_generation(root: Path, gen: int, dim: int, runs: int) -> tuple[Any, Any
     return units, m.reshape(n, runs, len(COLUMNS))
 
 
-def _open_dir(root: Path, problem: TuneProblem, method: str, seed: int, resume: bool) -> bool:
+def _open_dir(
+    root: Path, problem: TuneProblem, method: str, seed: int, resume: bool, restarts: int = 0
+) -> bool:
     """Check or start the tuning directory; ``True`` when this call started it (fresh)."""
-    meta = {
+    meta: dict[str, Any] = {
         "format": "fuzzysmc-tune",
         "fingerprint": problem.fingerprint(),
         "method": method,
         "seed": seed,
     }
+    if restarts:  # absent when 0: the directories of earlier versions still resume
+        meta["restarts"] = restarts
     path = root / "tune.json"
     if path.exists():
         old = json.loads(path.read_text())
@@ -200,7 +204,8 @@ def _open_dir(root: Path, problem: TuneProblem, method: str, seed: int, resume: 
                 f"{root}: already holds a tuning run; add --resume to continue it, or remove "
                 "the directory (or choose another --out) to start over"
             )
-        diff = [k for k in meta if k != "budget" and old.get(k) != meta[k]]
+        keys = dict.fromkeys([*meta, "restarts"])
+        diff = [k for k in keys if k != "budget" and old.get(k) != meta.get(k)]
         if diff:
             raise TuneDirError(
                 f"{root}: holds a different tuning run (differs in {', '.join(diff)}); remove "
@@ -239,8 +244,12 @@ def run_tune(
     progress: bool = False,
     progress_stream: TextIO | None = None,
     client: Any = None,
+    restarts: int = 0,
 ) -> TuneHistory:
     """Tune ``problem`` with ``budget`` candidate evaluations (the hand-picked one included).
+
+    ``restarts``: at most that many IPOP restarts of CMA-ES
+    (:class:`~fuzzysmc.tune.optimizers.CMAES`).
 
     ``workers = 0`` evaluates in this process (the C runtime's threads), ``workers = W`` on a local
     Dask cluster of W processes, ``scheduler`` on a running one, ``client`` on an open Dask client
@@ -261,11 +270,11 @@ def run_tune(
     root = Path(out_dir)
     with output_lock(root):  # one writer: a fresh run and a --resume never both run
         existed = root.exists()
-        fresh = _open_dir(root, problem, method, seed, resume)
+        fresh = _open_dir(root, problem, method, seed, resume, restarts)
         try:
             return _run(
                 problem, root, budget, method, seed, workers, scheduler, resume, popsize,
-                progress, progress_stream, client,
+                progress, progress_stream, client, restarts,
             )  # fmt: skip
         except BaseException:
             if fresh and not any((root / "history").glob("gen-*.parquet")):
@@ -296,6 +305,7 @@ def _run(
     progress: bool,
     progress_stream: TextIO | None,
     client: Any,
+    restarts: int,
 ) -> TuneHistory:
     runs = problem.samples
     opt = make_optimizer(
@@ -305,6 +315,7 @@ def _run(
         len(problem.constraints),
         seed,
         popsize,
+        restarts,
     )
     evaluator: _Evaluator | None = None
     units: list[list[float]] = []

@@ -47,15 +47,30 @@ def _module(name: str) -> Any:
 
 class CMAES:
     """CMA-ES on ``[0, 1]^dim`` minimising the penalised objective (a 1-D problem gets a phantom
-    second coordinate, which ``cma`` needs and the problem ignores)."""
+    second coordinate, which ``cma`` needs and the problem ignores).
 
-    def __init__(self, x0: Sequence[float], seed: int, popsize: int | None = None) -> None:
-        cma = _module("cma")
+    ``restarts > 0``: IPOP-CMA-ES (Auger and Hansen, 2005): when a run meets one of its stopping
+    criteria (here also a step size below ``1e-4`` of the cube, or a population of equal values)
+    it starts again from ``x0`` with twice the population, at most ``restarts`` times; the
+    restarts depend on the told values only, so a replay (``--resume``) is exact."""
+
+    def __init__(
+        self, x0: Sequence[float], seed: int, popsize: int | None = None, restarts: int = 0
+    ) -> None:
+        self._cma = _module("cma")
         self.dim = len(x0)
-        start = list(x0) + ([0.5] if self.dim == 1 else [])
+        self._x0 = list(x0) + ([0.5] if self.dim == 1 else [])
+        self._seed = int(seed)
+        self.restarts_left = int(restarts)
+        self.restarts_done = 0
+        self._ipop = restarts > 0
+        self._new_es(popsize)
+        self._asked: list[Any] = []
+
+    def _new_es(self, popsize: int | None) -> None:
         opts: dict[str, Any] = {
             "bounds": [0.0, 1.0],
-            "seed": int(seed) % (2**31 - 2) + 1,  # cma: 0 means "random"
+            "seed": (self._seed + 7919 * self.restarts_done) % (2**31 - 2) + 1,  # 0: random
             "verbose": -9,
             "verb_log": 0,
             "verb_disp": 0,
@@ -63,10 +78,11 @@ class CMAES:
             "tolfun": 0.0,
             "tolflatfitness": 10**6,
         }
+        if self._ipop:  # stop early enough for a restart to pay off within a budget
+            opts.update({"tolx": 1e-4, "tolfun": 1e-9, "tolflatfitness": 3})
         if popsize is not None:
             opts["popsize"] = popsize
-        self.es = cma.CMAEvolutionStrategy(start, 0.25, opts)
-        self._asked: list[Any] = []
+        self.es = self._cma.CMAEvolutionStrategy(self._x0, 0.25, opts)
 
     @property
     def popsize(self) -> int:
@@ -83,6 +99,10 @@ class CMAES:
         penalised: Sequence[float],
     ) -> None:
         self.es.tell(self._asked, [float(p) for p in penalised])
+        if self.restarts_left > 0 and self.es.stop():
+            self.restarts_left -= 1
+            self.restarts_done += 1
+            self._new_es(2 * self.popsize)
 
 
 class NSGA2:
@@ -119,11 +139,18 @@ class NSGA2:
 
 
 def make_optimizer(
-    method: str, x0: Sequence[float], n_obj: int, n_constr: int, seed: int, popsize: int | None
+    method: str,
+    x0: Sequence[float],
+    n_obj: int,
+    n_constr: int,
+    seed: int,
+    popsize: int | None,
+    restarts: int = 0,
 ) -> CMAES | NSGA2:
-    """The optimiser ``method`` (``"cmaes"`` or ``"nsga2"``) started at ``x0``."""
+    """The optimiser ``method`` (``"cmaes"`` or ``"nsga2"``) started at ``x0``; ``restarts``:
+    IPOP restarts of CMA-ES (NSGA-II has none)."""
     if method == "cmaes":
-        return CMAES(x0, seed, popsize)
+        return CMAES(x0, seed, popsize, restarts)
     if method == "nsga2":
         return NSGA2(len(x0), n_obj, n_constr, seed, popsize or max(8, 4 * len(x0)))
     raise ValueError(f"unknown method {method!r} (known: cmaes, nsga2)")

@@ -112,6 +112,15 @@ def summary_data(
         "seconds": h.seconds,
         "engine": engine,
     }
+    mismatch = problem.study.vary.mismatch
+    if mismatch is not None:  # the draws of every run, recorded (root seed: the study's)
+        study = problem.study
+        out["mismatch"] = {
+            "declared": mismatch.to_toml(),
+            "root_seed": study.seed,
+            "training": [dict(study.sample(r).mismatch) for r in problem.train_runs()],
+            "validation": [dict(study.sample(r).mismatch) for r in problem.validation_runs()],
+        }
     for key, v in zip(("tuned", "hand_picked"), validations, strict=False):
         out[key]["validation"] = {
             "objectives": v.objectives,

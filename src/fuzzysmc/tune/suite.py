@@ -33,8 +33,9 @@ from fuzzysmc.montecarlo.plots import pyplot, save_figure
 from fuzzysmc.montecarlo.store import write_atomic
 from fuzzysmc.numtext import NAN_MARK, number_text
 from fuzzysmc.outlock import output_lock
-from fuzzysmc.scenario import Scenario, ScenarioError
+from fuzzysmc.scenario import ControllerSpec, Scenario, ScenarioError
 from fuzzysmc.scenario.kinds import TUNE_KINDS
+from fuzzysmc.scenario.montecarlo import MismatchSpec
 from fuzzysmc.stats import mean_ci, paired_mean_difference_ci
 from fuzzysmc.suite.definition import (
     SUITE_SCENARIOS,
@@ -45,8 +46,17 @@ from fuzzysmc.suite.definition import (
 )
 from fuzzysmc.tune import make_problem, tune
 from fuzzysmc.tune.engine import check_budget, open_cluster
+from fuzzysmc.tune.replicates import (
+    anytime,
+    plot_anytime,
+    replicate_dir,
+    replicate_row,
+    replicate_table,
+    replicates_markdown,
+)
 from fuzzysmc.tune.report import front_metrics
 from fuzzysmc.tune.selection import pareto_front
+from fuzzysmc.tune.tasks import DEFAULT_TASK, TASKS, task_key, task_scenario
 
 __all__ = ["full_thrust", "resolve_constraints", "run_tune_suite"]
 
@@ -110,8 +120,23 @@ def run_tune_suite(
     popsize: int | None = None,
     backend: str | None = None,
     progress_stream: TextIO | None = None,
+    replicates: int = 1,
+    mismatch: MismatchSpec | None | str = "scenario",
+    warm_start: bool = False,
+    restarts: int = 0,
+    tasks: Sequence[str] = (DEFAULT_TASK,),
 ) -> Path:
-    """Tune every kind on every scenario of every vehicle; returns the path of ``leaderboard.md``."""
+    """Tune every kind on every scenario of every vehicle; returns the path of ``leaderboard.md``.
+
+    ``tasks``: each scenario asked to do these (:mod:`fuzzysmc.tune.tasks`; keys
+    ``<scenario>-<task>`` but for ``step10``).
+
+    ``replicates``: each cell tuned that many times (optimiser seeds ``seed + r``, cells
+    ``DIR/<scenario>/<kind>/rep-NN``), the leaderboard then giving medians, IQRs and rank tests
+    (:mod:`fuzzysmc.tune.replicates`). ``mismatch``: the model uncertainty of every scenario's runs
+    (see :func:`fuzzysmc.tune.make_problem`). ``warm_start``: each fsmc replicate starts at the
+    same replicate's tuned smc (:func:`fuzzysmc.tune.definition.warm_fsmc`; smc is tuned first).
+    ``restarts``: IPOP restarts of CMA-ES."""
     keys = dict(SUITE_SCENARIOS)
     chosen = list(scenarios) if scenarios else list(keys)
     kinds = list(kinds) if kinds else list(TUNE_KINDS)
@@ -128,6 +153,13 @@ def run_tune_suite(
         for k in kinds
         if k not in TUNE_KINDS
     ]
+    if replicates < 1:
+        problems.append(f"--replicates: must be >= 1, got {replicates}")
+    problems += [
+        f"--tasks: unknown task {t!r} (known: {', '.join(TASKS)})" for t in tasks if t not in TASKS
+    ]
+    if warm_start and not {"smc", "fsmc"} <= set(kinds):
+        problems.append("--warm-start: needs both smc and fsmc among --controllers")
     if not problems:
         chosen, more = select_by_vehicle(chosen, vehicles)
         problems += more
@@ -135,6 +167,8 @@ def run_tune_suite(
         raise ScenarioError(problems)
     order = {v: i for i, v in enumerate(vehicles or SUITE_VEHICLES)}
     chosen.sort(key=lambda k: order[scenario_vehicle(k)])  # vehicle, then scenario order
+    if warm_start:  # the smc a fuzzy controller starts from is tuned before it
+        kinds.sort(key=lambda k: {"smc": 0, "fsmc": 1}.get(k, 2))
     check_budget(budget)
     root = Path(out_dir)
     with output_lock(root):  # the whole suite; each cell's tune re-enters it for its directory
@@ -143,7 +177,8 @@ def run_tune_suite(
             root, chosen, kinds, workers, scheduler, budget=budget, samples=samples,
             validation=validation, objectives=objectives, constraints=constraints, method=method,
             seed=seed, resume=resume, popsize=popsize, backend=backend,
-            progress_stream=progress_stream,
+            progress_stream=progress_stream, replicates=replicates, mismatch=mismatch,
+            warm_start=warm_start, restarts=restarts, tasks=list(tasks),
         )  # fmt: skip
 
 
@@ -184,24 +219,39 @@ def _run_cells(
     popsize: int | None,
     backend: str | None,
     progress_stream: TextIO | None,
+    replicates: int,
+    mismatch: MismatchSpec | None | str,
+    warm_start: bool,
+    restarts: int,
+    tasks: list[str],
 ) -> Path:
     rows: list[dict[str, Any]] = []
+    reps: dict[str, dict[str, list[dict[str, Any]]]] = {}  # scenario -> kind -> replicate rows
+    curves: dict[str, dict[str, list[Any]]] = {}  # scenario -> kind -> anytime curves
     fronts: dict[str, dict[str, Any]] = {}
     sources = dict(SUITE_SCENARIOS)
     scen_info: dict[str, Any] = {}
-    for key in chosen:  # vehicle by vehicle (chosen is in vehicle order), scenario by scenario
-        vehicle = scenario_vehicle(key)
-        sc = load_suite_scenario(key)
+    cells = [(k, t) for k in chosen for t in tasks]  # vehicle, scenario, then task order
+    for base_key, task in cells:
+        vehicle = scenario_vehicle(base_key)
+        sc = load_suite_scenario(base_key)
+        sc = task_scenario(sc, task, thrust=full_thrust(sc))
+        key = task_key(base_key, task)
         resolved = resolve_constraints(constraints, sc)
         scen_info[key] = {
             "vehicle": vehicle,
             "scenario": sc.name,
             "full_thrust": full_thrust(sc),
             "constraints": resolved,
+            "task": task,
         }
         per_kind: dict[str, Any] = {}
         val_metric: dict[str, Any] = {}
-        for kind in kinds:
+        reps[key], curves[key] = {}, {}
+        tuned_smc: ControllerSpec | None = None
+        for rep, kind in ((r, k) for r in range(replicates) for k in kinds):
+            if kind == kinds[0]:
+                tuned_smc = None  # this replicate's tuned smc (the warm start of its fsmc)
             problem = make_problem(
                 sc,
                 kind,
@@ -211,15 +261,18 @@ def _run_cells(
                 validation=validation,
                 seed=seed,
                 backend=backend,
-                source=sources[key],
+                source=sources[base_key],
+                mismatch=mismatch,
+                warm_start=tuned_smc if warm_start and kind == "fsmc" else None,
             )
             cell = root / key / kind  # a vehicle's scenario key is the vehicle's name
+            cell = cell if replicates == 1 else replicate_dir(cell, rep)
             h, s = tune(
                 problem,
                 cell,
                 budget=budget,
                 method=method,
-                seed=seed,
+                seed=seed + rep,
                 workers=0,
                 client=client,
                 resume=resume and (cell / "tune.json").exists(),
@@ -227,8 +280,18 @@ def _run_cells(
                 progress=progress_stream is not None,
                 progress_stream=progress_stream,
                 figures=False,
+                restarts=restarts,
             )
+            if kind == "smc":
+                tuned_smc = problem.controller(h.units[s["tuned"]["eval"]])
             metric = problem.objectives[0].terms[0][1]
+            reps[key].setdefault(kind, []).append(
+                {"replicate": rep, **replicate_row(s, metric), "warm_start": kind == "fsmc"
+                 and warm_start, "start_train_objective": s["hand_picked"]["training"]["objectives"][0]}
+            )  # fmt: skip
+            curves[key].setdefault(kind, []).append(anytime(h))
+            if rep > 0:
+                continue  # the bootstrap table and the fronts are replicate 0's
             row: dict[str, Any] = {
                 "vehicle": vehicle,
                 "scenario": key,
@@ -269,7 +332,9 @@ def _run_cells(
                 resamples=_RESAMPLES,
                 confidence=0.95,
                 seed=seed,
-                key=(0xF5, chosen.index(key)),
+                key=(0xF5, chosen.index(base_key))
+                if task == DEFAULT_TASK
+                else (0xF5, chosen.index(base_key), TASKS.index(task)),
             )
             mean_diff = float(np.nanmean(val_metric["fsmc"] - val_metric["smc"]))
             fronts.setdefault("_verdict", {})[key] = {
@@ -279,7 +344,7 @@ def _run_cells(
             }
         fronts[key] = per_kind
     verdict = fronts.pop("_verdict", {})
-    data = {
+    data: dict[str, Any] = {
         "format": "fuzzysmc-tune-leaderboard",
         "budget": budget,
         "method": method,
@@ -289,11 +354,29 @@ def _run_cells(
         "rows": rows,
         "fsmc_vs_smc": verdict,
     }
+    if replicates > 1 or mismatch != "scenario" or warm_start or restarts or tasks != ["step10"]:
+        data["replicates"] = replicate_table(reps, replicates)
+        data["settings"] = {
+            "replicates": replicates,
+            "mismatch": mismatch if isinstance(mismatch, str) or mismatch is None
+            else mismatch.to_toml(),
+            "warm_start": warm_start,
+            "restarts": restarts,
+            "tasks": tasks,
+        }  # fmt: skip
+        for key, per in curves.items():
+            plot_anytime(
+                root / "plots" / f"anytime_{key}.png",
+                per,
+                f"{scen_info[key]['vehicle']}, {key}: best feasible objective, median and IQR "
+                f"over {replicates} replicates",
+                rows[0]["objective"] if rows else "objective",
+            )
     write_atomic(
         root / "leaderboard.json",
         lambda tmp: Path(tmp).write_text(json_text(data), encoding="utf-8"),
     )
-    md = _markdown(data)
+    md = _markdown(data) + (replicates_markdown(data) if "replicates" in data else "")
     write_atomic(root / "leaderboard.md", lambda tmp: Path(tmp).write_text(md, encoding="utf-8"))
     _plot_fronts(root, fronts, scen_info)
     return root / "leaderboard.md"
