@@ -131,7 +131,7 @@ def plot_anytime(
     plt = pyplot()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
-    positive = True
+    positive, shown = True, False  # log scale only for positive data, and some data at all
     for kind, reps in curves.items():
         if not reps:
             continue
@@ -144,12 +144,15 @@ def plot_anytime(
             q1, med, q3 = np.nanquantile(m, [0.25, 0.5, 0.75], axis=0)
         (line,) = ax.plot(x, med, lw=1.5, label=f"{kind} ({len(reps)} replicates)")
         ax.fill_between(x, q1, q3, color=line.get_color(), alpha=0.2, lw=0)
-        finite = med[np.isfinite(med)]
+        finite = np.concatenate([q1[np.isfinite(q1)], med[np.isfinite(med)]])
+        shown = shown or bool(finite.size)
         positive = positive and bool(finite.size == 0 or finite.min() > 0)
     ax.set_xlabel("evaluations")
     ax.set_ylabel(f"best feasible {ylabel} (training)")
-    if positive:
+    if positive and shown:
         ax.set_yscale("log")
+    if not shown:
+        ax.text(0.5, 0.5, "no feasible candidate", ha="center", transform=ax.transAxes)
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
