@@ -21,7 +21,6 @@ Examples
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -127,7 +126,9 @@ def replicate_row(summary: Mapping[str, Any], metric: str) -> dict[str, Any]:
 def plot_anytime(
     path: Path, curves: Mapping[str, Sequence[NDArray[np.float64]]], title: str, ylabel: str
 ) -> None:
-    """Median (line) and IQR (band) over replicates of each kind's anytime curve."""
+    """Median (line) and IQR (band) over replicates of each kind's anytime curve (a replicate
+    without a feasible candidate yet counts as the worst, so the median starts once half of them
+    have one)."""
     plt = pyplot()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
@@ -137,13 +138,14 @@ def plot_anytime(
             continue
         n = min(len(c) for c in reps)
         m = np.stack([np.asarray(c[:n], dtype=np.float64) for c in reps])
-        m = np.where(np.isfinite(m), m, np.nan)
+        m = np.where(np.isnan(m), math.inf, m)  # no feasible candidate yet: the worst
         x = np.arange(1, n + 1)
-        with warnings.catch_warnings():  # all-nan columns before the first feasible candidate
-            warnings.simplefilter("ignore", RuntimeWarning)
-            q1, med, q3 = np.nanquantile(m, [0.25, 0.5, 0.75], axis=0)
-        (line,) = ax.plot(x, med, lw=1.5, label=f"{kind} ({len(reps)} replicates)")
-        ax.fill_between(x, q1, q3, color=line.get_color(), alpha=0.2, lw=0)
+        # order statistics (no interpolation), so each quantile is a running minimum too; a
+        # quantile is drawn once that share of the replicates has a feasible candidate
+        q = np.quantile(m, [0.25, 0.5, 0.75], axis=0, method="inverted_cdf")
+        q1, med, q3 = (np.where(np.isfinite(v), v, np.nan) for v in q)
+        (line,) = ax.step(x, med, where="post", lw=1.5, label=f"{kind} ({len(reps)} replicates)")
+        ax.fill_between(x, q1, q3, step="post", color=line.get_color(), alpha=0.2, lw=0)
         finite = np.concatenate([q1[np.isfinite(q1)], med[np.isfinite(med)]])
         shown = shown or bool(finite.size)
         positive = positive and bool(finite.size == 0 or finite.min() > 0)
