@@ -126,9 +126,9 @@ def replicate_row(summary: Mapping[str, Any], metric: str) -> dict[str, Any]:
 def plot_anytime(
     path: Path, curves: Mapping[str, Sequence[NDArray[np.float64]]], title: str, ylabel: str
 ) -> None:
-    """Median (line) and IQR (band) over replicates of each kind's anytime curve (a replicate
-    without a feasible candidate yet counts as the worst, so the median starts once half of them
-    have one)."""
+    """Median (line), IQR (band) and first quartile (dotted) over replicates of each kind's
+    anytime curve (a replicate without a feasible candidate yet counts as the worst, so the median
+    starts once half of them have one, the first quartile once a quarter has)."""
     plt = pyplot()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
@@ -146,6 +146,7 @@ def plot_anytime(
         q1, med, q3 = (np.where(np.isfinite(v), v, np.nan) for v in q)
         (line,) = ax.step(x, med, where="post", lw=1.5, label=f"{kind} ({len(reps)} replicates)")
         ax.fill_between(x, q1, q3, step="post", color=line.get_color(), alpha=0.2, lw=0)
+        ax.step(x, q1, where="post", color=line.get_color(), lw=0.8, ls=":")  # the best quarter
         finite = np.concatenate([q1[np.isfinite(q1)], med[np.isfinite(med)]])
         shown = shown or bool(finite.size)
         positive = positive and bool(finite.size == 0 or finite.min() > 0)
