@@ -20,6 +20,7 @@ Examples
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -28,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzysmc.montecarlo.mismatch import STANDARD
 from fuzzysmc.montecarlo.plots import pyplot, save_figure
 from fuzzysmc.tune.engine import TuneHistory
 
@@ -211,6 +213,14 @@ def _p(p: float | None) -> str:
     return "–" if p is None else f"{p:.2g}"
 
 
+def _mismatch_text(m: Any) -> str:
+    if m == STANDARD.to_toml():
+        return "`standard` (docs/tuning.md)"
+    if m is None or m == "scenario":
+        return "as the scenario declares" if m else "none"
+    return f"`{json.dumps(m, sort_keys=True)}`"
+
+
 def replicates_markdown(data: Mapping[str, Any]) -> str:
     """The replicate section of the tuned leaderboard."""
     st = data["settings"]
@@ -220,7 +230,7 @@ def replicates_markdown(data: Mapping[str, Any]) -> str:
         "",
         f"Each cell tuned {st['replicates']} times (optimiser seeds {data['seed']}.."
         f"{data['seed'] + st['replicates'] - 1}; the same training and validation runs), mismatch "
-        f"`{st['mismatch']}`, warm start of fsmc from the tuned smc: "
+        f"{_mismatch_text(st['mismatch'])}, warm start of fsmc from the tuned smc: "
         f"{'yes' if st['warm_start'] else 'no'}, IPOP restarts: {st['restarts']}. Median "
         "[IQR] over replicates; CVaR = the mean of the worst 10 % of the validation runs; "
         "p = two-sided Mann–Whitney U on the replicates' validation objective; feasible = "
