@@ -68,15 +68,6 @@ SITL_WATER = 1024.0
 measured), not with the real frame's alternating signs; its thrusters have no first-order lag
 that the log could separate from the transport delay (only their combination is determined)."""
 FIRST_THRUST_US = 5.0  # µs away from the first logged PWM: the first thrust
-RETUNE = {"controller.lam": 1.0, "controller.k": 15.0, "controller.phi": 2.0,
-          "estimator.noise_std": 0.25}  # fmt: skip
-"""What the lane changes in the starting design before flying it (``--as-designed``: nothing;
-``--set``: more), measured on SITL (``docs/sitl/README.md``, docs/assumptions.md "The SITL lane's
-retuned design"): a slope of 1 1/s (the design's 2/3 of 0.7 w_inf/dz assumes full thrust, but
-the pilot gain 0.5 leaves a quarter of SITL's quadratic thrust, and IAE ~ dz/lam), a hitting gain
-of 15 N, a boundary layer of 2 m/s (K/phi = 7.5 N per m/s: the pressure depth's 8-12 cm of noise
-through the heave-rate estimate then moves the thrust by tenths of a newton, not across the dead
-zone) and the model estimator told 0.25 m of noise (it leans on the identified model)."""
 
 
 def _free_instance(first: int = 1, last: int = 60) -> int:
@@ -149,7 +140,7 @@ def _fuzzysmc(session: Any, *args: str) -> str:
 
 
 _KEYS = ("iae_first_thrust", "iae_target", "settling", "overshoot_pct", "final_error", "pwm_std",
-         "max_depth")  # fmt: skip
+         "max_depth", "max_error_last_20s")  # fmt: skip
 _PRIOR = {"m + m_a": "mass", "d_l": "d_l", "d_q": "d_q", "W - B": "net_weight"}
 
 
@@ -212,13 +203,16 @@ def _figure(path: Path, flights: dict[str, Any], step: float) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    for name, log in flights.items():
-        t = log.column("time")
-        ax[0].plot(t, log.column("depth"), label=f"{name}: pressure depth")
-        ax[1].plot(t, log.column("thrust") if name != "ALT_HOLD" else [math.nan] * len(t),
-                   label=name)  # fmt: skip
-        ax[2].plot(t, log.column("pwm"), label=name)
+    fig, ax = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    for name, f in flights.items():
+        t = f.log.column("time")
+        (line,) = ax[0].plot(t, f.log.column("true_depth"), label=f"{name}: true depth (SIM_STATE)")
+        ax[0].plot(t, f.log.column("depth"), color=line.get_color(), lw=0.5, alpha=0.35,
+                   label=f"{name}: pressure depth")  # fmt: skip
+        ax[2].plot(t, f.log.column("pwm"), label=name)
+        if getattr(f, "bridge", None):
+            tb = [float(r["time"]) for r in f.bridge]
+            ax[1].plot(tb, [float(r["thrust"]) for r in f.bridge], label=f"{name}: thrust")
     ax[0].axhline(step, color="k", lw=0.6, ls="--", label="target")
     ax[0].invert_yaxis()
     ax[0].set_ylabel("depth (m, down)")
@@ -226,9 +220,9 @@ def _figure(path: Path, flights: dict[str, Any], step: float) -> None:
     ax[1].set_title("ALT_HOLD: no thrust command sent (ArduSub's own controller)", fontsize=8)
     ax[2].set_ylabel("vertical PWM (µs)")
     ax[2].set_xlabel("time since the step (s, autopilot clock)")
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(fontsize=8)
+    for x in ax:
+        x.grid(alpha=0.3)
+        x.legend(fontsize=7)
     fig.tight_layout()
     tmp = path.with_suffix(".tmp.png")
     fig.savefig(tmp, dpi=110)
@@ -240,17 +234,20 @@ def _fmt(x: float, nd: int = 2) -> str:
     return "never" if not math.isfinite(x) else f"{x:.{nd}f}"
 
 
-def _table(rows: dict[str, dict[str, float]], facts: dict[str, Any]) -> str:
+def _table(rows: dict[str, dict[str, dict[str, Any]]], facts: dict[str, Any]) -> str:
     head = (
-        "| flight | IAE from first thrust (m s) | IAE from target (m s) | settling 2 % (s) | "
-        "overshoot (%) | final-20-s error (m) | PWM std holding (µs) | max depth (m) | end |\n"
-        "|---|---|---|---|---|---|---|---|---|\n"
+        "| flight | judged on | IAE from first thrust (m s) | IAE from target (m s) | "
+        "settling 2 % (s) | overshoot (%) | final-20-s error (m) | max error last 20 s (m) | "
+        "PWM std holding (µs) | max depth (m) | end |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n"
     )
     lines = [
-        f"| {name} | {_fmt(r['iae_first_thrust'])} | {_fmt(r['iae_target'])} | "
+        f"| {name} | {label} | {_fmt(r['iae_first_thrust'])} | {_fmt(r['iae_target'])} | "
         f"{_fmt(r['settling'])} | {_fmt(r['overshoot_pct'])} | {_fmt(r['final_error'], 3)} | "
-        f"{_fmt(r['pwm_std'])} | {_fmt(r['max_depth'])} | {r['end']} |"
-        for name, r in rows.items()
+        f"{_fmt(r['max_error_last_20s'], 3)} | {_fmt(r['pwm_std'])} | {_fmt(r['max_depth'])} | "
+        f"{r['end']} |"
+        for name, by in rows.items()
+        for label, r in by.items()
     ]
     notes = "\n".join(f"- {k}: {v}" for k, v in facts.items())
     return head + "\n".join(lines) + "\n\n" + notes + "\n"
@@ -258,9 +255,7 @@ def _table(rows: dict[str, dict[str, float]], facts: dict[str, Any]) -> str:
 
 def run_lane(a: argparse.Namespace) -> dict[str, Any]:
     """The lane (module docstring); returns the summary written to ``lane.json``."""
-    import fuzzysmc
-    from fuzzysmc.mavlink import CStepper, RateEstimator
-    from fuzzysmc.mavlink.manual import ControllerThrust, fly_manual
+    from fuzzysmc.mavlink.manual import fly_manual
     from fuzzysmc.mavlink.outer import fly_outer
     from fuzzysmc.mavlink.session import ArduSubSession, StreamRates
     from fuzzysmc.reference import Reference
@@ -284,6 +279,8 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         s = ArduSubSession(f"tcp:127.0.0.1:{port}", vehicle, density=a.density)
         s.open(wait=60.0)
         s.request_streams(StreamRates(a.pressure_rate, a.rate, a.rate))
+        s.request_interval("SIM_STATE", a.rate)  # SITL's true state (the judge's depth)
+        s.sim_surface = a.home_alt  # SITL's water surface is at its home altitude
         s.wait_origin()
         s.zero_depth()
         s.pump_until(lambda: math.isfinite(s.ekf_up), 30.0, "GLOBAL_POSITION_INT")
@@ -294,6 +291,7 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         facts["surface_pressure_depth_m"] = round(s.depth, 4)
         facts["surface_ekf_relative_alt_m"] = round(s.ekf_up, 3)
         facts["surface_depth_noise_m"] = round(s.surface_noise, 4)
+        facts["surface_true_depth_m"] = round(s.true_depth, 4)
         up = 0.5 * vehicle.thrust_limits[0]
 
         _say(s, f"armed in MANUAL; pilot gain {s.pilot_gain:g}; surface pressure depth "
@@ -303,34 +301,38 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
         else:
             design = a.design
             facts["design"] = f"given: {design}"
-        # flown at the rate it flies, its heave rate from a filter told the measured noise
-        noise = max(float(facts["surface_depth_noise_m"]), 0.005)
-        sc = fuzzysmc.load_scenario(design, overrides={
-            "simulation.dt": 1.0 / a.rate, "estimator.kind": a.estimator,
-            "estimator.noise_std": noise, **a.set,
-        })  # fmt: skip
-        facts["flown_overrides"] = a.set or "none (as designed)"
-        dt = 1.0 / a.rate
-        policy = ControllerThrust(CStepper.from_scenario(sc, dt), RateEstimator(sc, dt), vehicle,
-                                  sc.reference, **a.map)  # fmt: skip
-        # built first: SITL runs on while it is built, and ArduSub disarms after 3 s without input
-        s.arm(wait=30.0)  # ArduSub may have disarmed while identify ran
+        # 4. fly the step with the design as written, through `fuzzysmc mavlink` on SITL's
+        # second MAVLink port (this session watches on its own: SIM_STATE, EKF, motor outputs)
+        with contextlib.suppress(Exception):
+            s.disarm()
+        _say(s, f"flying {design.name} through fuzzysmc mavlink on the {a.step:g} m step")
+        ours = _fly_bridge(a, s, design, port + 2, "fsmc")
+        _say(s, f"flight ended: {ours.reason} after {len(ours.log.rows)} rows")
+        s.arm(wait=30.0)
         s.set_mode("MANUAL")
-
-        # 4. fly the step with the designed controller
-        _say(s, f"flying {sc.name} on the {a.step:g} m step for {a.duration:g} s")
-        ours = fly_manual(s, policy, a.duration, a.rate, a.abort_depth, out / "fsmc.csv",
-                          **a.map)  # fmt: skip
-        _say(s, f"flight ended: {ours.reason} after {len(ours.log.rows)} periods")
         fly_manual(s, _Surface(up), a.surface_time, a.rate, **a.map)
 
+        if a.faults:  # a disarm, ALT_HOLD and back, a killed bridge: what the vehicle does
+            with contextlib.suppress(Exception):
+                s.disarm()
+            _say(s, f"faults flight: {', '.join(f'{w} at {t:g} s' for t, w in FAULTS)}")
+            fl = _fly_bridge(a, s, design, port + 2, "faults", FAULT_FLIGHT, FAULTS)
+            facts["faults"] = _fault_facts(fl)
+            _say(s, f"faults: {facts['faults']}")
+            s.arm(wait=30.0)
+            s.set_mode("MANUAL")
+            fly_manual(s, _Surface(up), a.surface_time, a.rate, **a.map)
+
         # 5. ArduSub's ALT_HOLD on the same step
-        s.arm(wait=30.0)
-        s.set_mode("ALT_HOLD")
-        _say(s, f"ALT_HOLD on the {a.step:g} m step; surface relative_alt {s.ekf_up:.2f} m")
-        step = Reference("step", z_start=0.0, z_final=a.step)
-        alt = fly_outer(s, step, a.duration, a.rate, None, a.abort_depth, out / "alt_hold.csv")
-        _say(s, f"ALT_HOLD ended: {alt.reason} after {len(alt.log.rows)} periods")
+        alt = None
+        if not a.no_alt_hold:
+            s.arm(wait=30.0)
+            s.set_mode("ALT_HOLD")
+            _say(s, f"ALT_HOLD on the {a.step:g} m step; surface relative_alt {s.ekf_up:.2f} m")
+            step = Reference("step", z_start=0.0, z_final=a.step)
+            alt = fly_outer(s, step, a.duration, a.rate, None, a.abort_depth,
+                            out / "alt_hold.csv")  # fmt: skip
+            _say(s, f"ALT_HOLD ended: {alt.reason} after {len(alt.log.rows)} periods")
         with contextlib.suppress(Exception):
             s.set_mode("MANUAL")
             s.disarm()
@@ -338,6 +340,113 @@ def run_lane(a: argparse.Namespace) -> dict[str, Any]:
     facts["wall_time_s"] = round(time.monotonic() - wall0, 1)
     facts["sim_time_s"] = round(s.boot_time, 1)
     return _report(a, facts, ours, alt)
+
+
+class _Flown:
+    """A flight through ``fuzzysmc mavlink``: the watching session's rows, the bridge's ones."""
+
+    def __init__(self, reason: str, log: Any, bridge: list[dict[str, str]], t0: float) -> None:
+        self.reason, self.log, self.bridge, self.t0 = reason, log, bridge, t0
+
+
+FAULTS = ((25.0, "disarm"), (31.0, "arm"), (42.0, "ALT_HOLD"), (48.0, "MANUAL"), (62.0, "kill"))
+"""The ``--faults`` flight's events (s after control starts): a disarm and the re-arm, a mode
+change to ALT_HOLD and back to MANUAL, and the bridge killed (SIGKILL)."""
+FAULT_FLIGHT = 72.0  # s: the faults flight's duration (ArduSub's 3 s hold and disarm seen)
+AFTER_KILL = 8.0  # s watched after the bridge was killed
+
+
+class _Faults:
+    """Sends the fault events from this session (not the bridge's link) when their time comes,
+    repeated each second until the vehicle's heartbeat shows them; records when they took."""
+
+    def __init__(self, s: Any, events: Any) -> None:
+        self.s, self.todo, self.took = s, list(events), []
+        self.pending: tuple[float, str] | None = None
+        self.next_send = -math.inf
+
+    def step(self, t: float, proc: Any) -> None:
+        from fuzzysmc.mavlink.session import ARDUSUB_MODE_NUMBERS as MODES
+
+        s = self.s
+        if self.pending is None and self.todo and t >= self.todo[0][0]:
+            self.pending = self.todo.pop(0)
+            self.next_send = -math.inf
+        if self.pending is None:
+            return
+        what = self.pending[1]
+        done = {"disarm": not s.armed, "arm": s.armed, "kill": proc.poll() is not None}
+        if done.get(what, s.mode == MODES.get(what)):
+            self.took.append((t, what))
+            self.pending = None
+            return
+        if s.boot_time < self.next_send:
+            return
+        self.next_send = s.boot_time + 1.0
+        if what == "kill":
+            proc.kill()
+        elif what in ("arm", "disarm"):
+            s.conn.mav.command_long_send(s.system, s.component, 400, 0,
+                                         1 if what == "arm" else 0, 0, 0, 0, 0, 0, 0)  # fmt: skip
+        else:
+            s.conn.mav.set_mode_send(s.system, 1, MODES[what])
+
+
+def _fly_bridge(a: argparse.Namespace, s: Any, design: Path, port: int, name: str,
+                duration: float | None = None, faults: Any = ()) -> _Flown:  # fmt: skip
+    """``fuzzysmc mavlink DESIGN`` on ``port`` as the docs give it for ArduSub SITL, while this
+    session only watches (rows of :data:`~fuzzysmc.mavlink.manual.FLIGHT_COLUMNS` at ``rate`` on
+    the autopilot's clock, time from the bridge's control start)."""
+    import csv
+
+    from fuzzysmc.mavlink.manual import FlightLog, flight_row
+
+    out: Path = a.out
+    duration = a.duration if duration is None else duration
+    fx = _Faults(s, faults)
+    t_live = math.nan  # the boot time control started at, read from the bridge's events
+    log, js, txt = (out / f"{name}_bridge{ext}" for ext in (".csv", ".json", ".txt"))
+    cmd = [
+        sys.executable, "-m", "fuzzysmc", "mavlink", str(design),
+        "--connect", f"tcp:127.0.0.1:{port}", "--vehicle", a.vehicle,
+        "--rate", f"{a.rate:g}", "--duration", f"{duration:g}", "--arm", "--set-mode", "MANUAL",
+        "--max-depth", f"{a.abort_depth:g}", "--density", f"{a.density:g}",
+        "--telemetry", f"{a.pressure_rate:g}", "--clock", "autopilot", "--speed", f"{a.speedup:g}",
+        "--thrust-map", "curve", "--curve-blend", "0", f"--rest={a.rest}",
+        "--log", str(log), "--json", str(js), "--force",
+    ]  # fmt: skip
+    (out / f"{name}_bridge.cmd").write_text(" ".join(cmd[1:]) + "\n")
+    rows = FlightLog()
+    with open(txt, "w") as fh:
+        proc = subprocess.Popen(cmd, stdout=fh, stderr=subprocess.STDOUT)
+        try:
+            nxt, end = -math.inf, math.inf
+            while s.boot_time < end:
+                s.pump(0.02)
+                if s.boot_time >= nxt:
+                    rows.rows.append(flight_row(s, s.boot_time, math.nan, math.nan, math.nan, 0))
+                    nxt = s.boot_time + 1.0 / a.rate
+                if math.isnan(t_live) and "control starts" in txt.read_text():
+                    t_live = s.boot_time
+                if math.isfinite(t_live):
+                    fx.step(s.boot_time - t_live, proc)
+                if proc.poll() is not None and math.isinf(end):
+                    end = s.boot_time + (AFTER_KILL if faults else 0.0)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+            proc.wait()
+    summary = json.loads(js.read_text()) if js.is_file() else {}
+    t0 = summary.get("clock_start") or t_live
+    last = t0 + duration + (AFTER_KILL if fx.took else 0.0)
+    rows.rows = [(r[0] - t0, *r[1:]) for r in rows.rows if t0 <= r[0] <= last]
+    (out / f"{name}.csv").write_text(rows.to_csv())
+    bridge = list(csv.DictReader(log.read_text().splitlines())) if log.is_file() else []
+    if proc.returncode != 0 and not faults:
+        raise RuntimeError(f"fuzzysmc mavlink exited {proc.returncode}:\n{txt.read_text()[-3000:]}")
+    flown = _Flown(summary.get("reason", "killed" if faults else "?"), rows, bridge, t0)
+    flown.took = [(round(t + t_live - t0, 3), w) for t, w in fx.took]  # type: ignore[attr-defined]
+    return flown
 
 
 def _say(s: Any, text: str) -> None:
@@ -380,6 +489,20 @@ def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: 
             f"{a.step:g}",
             "--controller",
             a.controller,
+            "--rate",
+            f"{a.rate:g}",
+            "--sensor-rate",
+            f"{a.pressure_rate:g}",
+            "--estimator",
+            a.estimator,
+            "--sensor-noise",
+            f"{max(float(facts['surface_depth_noise_m']), 0.005):g}",
+            "--pilot-gain",
+            f"{s.pilot_gain:g}",
+            "--command-noise",
+            f"{a.command_noise:g}",
+            "--shape-speed",
+            f"{a.shape_speed:g}",
             "--out",
             str(design),
             "--force",
@@ -393,25 +516,86 @@ def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: 
     return design
 
 
-def _report(a: argparse.Namespace, facts: dict[str, Any], ours: Any, alt: Any) -> dict[str, Any]:
-    """Judge both flights, write the table, the JSON and the figure; the summary."""
+def _fault_facts(f: Any) -> list[dict[str, Any]]:
+    """What each fault event did, from the watched rows (time from control start): the vehicle
+    neutral after a disarm, in ArduSub's hands after ALT_HOLD, after the kill ArduSub's hold and
+    disarm; on each resume (arm, MANUAL) the largest PWM step from 1500 µs in the first second and
+    the true depth's excursion over the next 10 s."""
+    import numpy as np
+
+    t = np.asarray(f.log.column("time"))
+    pwm, armed = np.asarray(f.log.column("pwm")), np.asarray(f.log.column("armed"))
+    z = np.asarray(f.log.column("true_depth"))
+    out = []
+    for te, what in f.took:
+        row: dict[str, Any] = {"event": what, "at_s": te}
+        before = (t >= te - 2.0) & (t < te)
+        row["pwm_before_us"] = round(float(np.nanmean(pwm[before])), 1) if before.any() else None
+        if what in ("disarm", "kill", "ALT_HOLD"):
+            win = (t >= te + (4.0 if what == "kill" else 1.0)) & (t <= te + 6.0)
+            row["pwm_after_us"] = [round(float(np.nanmin(pwm[win])), 1),
+                                   round(float(np.nanmax(pwm[win])), 1)] if win.any() else None  # fmt: skip
+            row["armed_after"] = bool(armed[win].any()) if win.any() else None
+            if what == "kill":
+                off = t[(t > te) & (armed < 0.5)]
+                row["disarmed_after_s"] = round(float(off[0] - te), 2) if off.size else None
+        else:
+            first = (t >= te) & (t <= te + 1.0)
+            ten = (t >= te) & (t <= te + 10.0)
+            row["max_pwm_step_first_s_us"] = (round(float(np.nanmax(np.abs(pwm[first] - 1500.0))), 1)
+                                              if first.any() else None)  # fmt: skip
+            row["true_depth_excursion_10s_m"] = (round(float(np.nanmax(np.abs(z[ten] - z[ten][0]))), 3)
+                                                 if ten.any() else None)  # fmt: skip
+        out.append(row)
+    return out
+
+
+DEPTHS = {"true": "true_depth", "EKF": "ekf_depth", "pressure": "depth"}
+"""The depths each flight is judged on: SITL's true depth (SIM_STATE) and SITL's EKF depth
+(``relative_alt``), each zeroed where the flight starts at rest at the surface as the pressure
+depth is (the vehicle floats with its centre about 0.17 m below SITL's home altitude), and the
+pressure depth the controller flies on (its centred ``--smooth`` average)."""
+
+
+def _judge(a: argparse.Namespace, log: Any, end: str) -> dict[str, dict[str, float | str]]:
+    """One flight judged on each of :data:`DEPTHS` (the same times, the same first thrust)."""
+    import numpy as np
+
     from fuzzysmc.mavlink.judge import judge_step
 
-    out: Path = a.out
-    rows = {}
-    flights = {"fuzzysmc (identified, designed)": ours.log, "ALT_HOLD": alt.log}
-    for (name, log), res in zip(flights.items(), (ours, alt), strict=True):
-        t, pwm = log.column("time"), log.column("pwm")
-        if len(t) < 2:
-            rows[name] = {k: math.nan for k in _KEYS} | {"end": res.reason}
+    t, pwm = log.column("time"), log.column("pwm")
+    res: dict[str, dict[str, float | str]] = {}
+    for label, col in DEPTHS.items():
+        z = log.column(col)
+        if len(t) < 2 or not any(math.isfinite(x) for x in z):
+            res[label] = {k: math.nan for k in _KEYS} | {"end": end}
             continue
-        r = judge_step(t, _smooth(t, log.column("depth"), a.smooth), pwm, a.step,
-                       t_first_thrust=_first_thrust(t, pwm))  # fmt: skip
-        rows[name] = {**r, "end": res.reason}
-    facts["judged_on"] = f"pressure depth, centred {a.smooth:g} s moving average"
-    facts["step_reached"] = {k: r["max_depth"] >= 0.95 * a.step for k, r in rows.items()}
-    _figure(out / "lane.png", dict(zip(("fuzzysmc", "ALT_HOLD"), flights.values(), strict=True)),
-            a.step)  # fmt: skip
+        if label != "pressure":  # zeroed where the flight starts, as the pressure depth is
+            z0 = next(x for x in z if math.isfinite(x))
+            z = [x - z0 for x in z]
+        if label == "pressure":
+            z = _smooth(t, z, a.smooth)
+        r = judge_step(t, z, pwm, a.step, t_first_thrust=_first_thrust(t, pwm))
+        ta, za = np.asarray(t), np.asarray(z)
+        last = ta >= ta[-1] - 20.0
+        r["max_error_last_20s"] = float(np.max(np.abs(za[last] - a.step)))
+        res[label] = {**r, "end": end}
+    return res
+
+
+def _report(a: argparse.Namespace, facts: dict[str, Any], ours: Any, alt: Any) -> dict[str, Any]:
+    """Judge both flights, write the table, the JSON and the figure; the summary."""
+    out: Path = a.out
+    flights = {"fuzzysmc (identified, designed)": ours, "ALT_HOLD": alt}
+    flights = {k: f for k, f in flights.items() if f is not None}
+    rows = {name: _judge(a, f.log, f.reason) for name, f in flights.items()}
+    facts["judged_on"] = (f"true depth (SIM_STATE), SITL's EKF depth (zeroed at the start), "
+                          f"pressure depth (centred {a.smooth:g} s average)")  # fmt: skip
+    facts["step_reached"] = {k: r["true"]["max_depth"] >= 0.95 * a.step for k, r in rows.items()}
+    facts["within_5cm_last_20s_true"] = {
+        k: r["true"]["max_error_last_20s"] <= 0.05 for k, r in rows.items()
+    }
+    _figure(out / "lane.png", {k.split(" ")[0]: f for k, f in flights.items()}, a.step)
     (out / "lane.md").write_text(
         f"# ArduSub SITL lane: {a.step:g} m step, {a.duration:g} s\n\n" + _table(rows, facts)
     )
@@ -444,8 +628,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="SCALED_PRESSURE2 rate (Hz; SITL's barometer updates at 10 Hz)")  # fmt: skip
     p.add_argument("--density", type=float, default=SITL_WATER,
                    help="water density of the pressure depth (kg/m^3; default: SITL's 1024)")  # fmt: skip
-    p.add_argument("--estimator", default="model", choices=("kalman", "model", "levant",
-                   "difference"), help="heave-rate estimator flown (default: model)")  # fmt: skip
+    p.add_argument("--estimator", default="model", choices=("model", "kalman", "difference"),
+                   help="fuzzysmc design --estimator: the heave-rate estimator designed for and "
+                   "flown (default: model)")  # fmt: skip
     p.add_argument("--smooth", type=float, default=1.0,
                    help="judge the depth's centred moving average over this window (s; SITL's "
                    "pressure depth has about 8 cm of noise; 0: raw)")  # fmt: skip
@@ -454,29 +639,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--controller", default="smc",
                    choices=("smc", "fsmc_slope", "fsmc_intercept", "fsmc_gain", "fsmc_all"),
                    help="fuzzysmc design --controller (default: smc)")  # fmt: skip
-    p.add_argument(
-        "--as-designed",
-        action="store_true",
-        help="fly the design as written (default: with the lane's retuning, RETUNE)",
-    )
+    p.add_argument("--faults", action="store_true",
+                   help="fly the design once more with a disarm, ALT_HOLD and back, and the "
+                   "bridge killed (lane.json's faults)")  # fmt: skip
+    p.add_argument("--no-alt-hold", action="store_true",
+                   help="skip ArduSub's ALT_HOLD flight (a quicker check of ours)")  # fmt: skip
+    p.add_argument("--shape-speed", type=float, default=0.9,
+                   help="fuzzysmc design --shape-speed (default 0.9)")  # fmt: skip
+    p.add_argument("--command-noise", type=float, default=0.5,
+                   help="fuzzysmc design --command-noise (N; default 0.5)")  # fmt: skip
     p.add_argument("--rest", type=int, default=1, choices=(-1, 0, 1),
                    help="side of the thrusters' dead zone a small request rests on (+1 down: "
                    "SITL's vehicle is buoyant; 0: the exact inverse)")  # fmt: skip
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a key of the flown scenario (repeatable; e.g. "
-                   "controller.phi=0.05)")  # fmt: skip
     a = p.parse_args(argv)
-    sets: dict[str, Any] = {}
-    for item in a.set:
-        key, eq, text = item.partition("=")
-        if not eq or not key:
-            print(f"error: --set: expected KEY=VALUE, got {item!r}", file=sys.stderr)
-            return 2
-        try:
-            sets[key] = json.loads(text)
-        except ValueError:
-            sets[key] = text
-    a.set = ({} if a.as_designed or a.controller != "smc" else dict(RETUNE)) | sets
     a.sitl = a.sitl if a.sitl is not None else default_sitl()
     a.parm = a.parm if a.parm is not None else a.sitl.parent / "sub-6dof.parm"
     for what, path in (("--sitl", a.sitl), ("--parm", a.parm)):

@@ -56,13 +56,14 @@ validates and passes Theorem 1.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
 from fuzzysmc.plants.heave import terminal_speed_n
 from fuzzysmc.scenario import Scenario, parse_scenario
 from fuzzysmc.theorem import GainCheck, check_gain
 from fuzzysmc.vehicles import Vehicle, load_vehicle
+from fuzzysmc.vehicles.curve import curve_by_name
 
 __all__ = ["CONTROLLERS", "PAPER_STEP_THRUST", "Design", "DesignError", "design"]
 
@@ -78,6 +79,7 @@ LAYER_MARGIN = 0.5  # g tau <= this: the layer's loop gain times the effective d
 NOISE_SIGMAS = 3.0  # phi >= this many standard deviations of the heave-rate estimate
 SLOPE_RATIO = 4.0  # lam = g / this
 DEFAULT_BAND = 0.05  # m, the hold band the design is checked against
+JERK_PSD = Loop().jerk_psd  # m^2/s^5, the kalman estimator's default (written only when not)
 
 
 class DesignError(ValueError):
@@ -121,6 +123,9 @@ def design(
     water: str | float | None = None,
     loop: Loop | None = None,
     band: float = DEFAULT_BAND,
+    pilot_gain: float = 1.0,
+    command_noise: float = math.inf,
+    shape_speed: float = SHAPE_SPEED,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -144,6 +149,16 @@ def design(
         design above.
     band
         The depth band (m) to hold, checked against the loop's quasi-sliding band.
+    pilot_gain
+        The throttle gain the vehicle flies at (ArduSub's pilot gain times ``JS_THR_GAIN``, in
+        ``(0, 1]``; rate-aware design only): the thrust available is the thrusters' at command
+        ``±pilot_gain`` (through the measured curve, when the vehicle has one).
+    command_noise
+        The standard deviation (N) of the thrust command that the estimate's noise may cause
+        while holding (rate-aware design only; ``inf``: no limit): widens the layer.
+    shape_speed
+        The shaped reference's largest speed, a fraction of the terminal speed (rate-aware
+        design only).
 
     Raises
     ------
@@ -161,11 +176,25 @@ def design(
         )
     if not (math.isfinite(band) and band > 0.0):
         raise DesignError(f"--band: must be finite and > 0 m, got {band!r}")
+    if not (math.isfinite(pilot_gain) and 0.0 < pilot_gain <= 1.0):
+        raise DesignError(f"--pilot-gain: must be in (0, 1], got {pilot_gain!r}")
+    if not (command_noise > 0.0):  # inf allowed: no limit
+        raise DesignError(f"--command-noise: must be > 0 N, got {command_noise!r}")
+    if not (math.isfinite(shape_speed) and 0.0 < shape_speed < 1.0):
+        raise DesignError(f"--shape-speed: must be in (0, 1), got {shape_speed!r}")
+    custom = pilot_gain != 1.0 or math.isfinite(command_noise) or shape_speed != SHAPE_SPEED
+    if loop is None and custom:
+        raise DesignError(
+            "--pilot-gain, --command-noise, --shape-speed: need the rate-aware design (--rate)"
+        )
     if isinstance(vehicle, Vehicle) and water is not None:
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
     if loop is not None:
-        return _design_for_loop(v, vehicle, step, controller, name, water, loop, band)
+        return _design_for_loop(
+            v, vehicle, step, controller, name, water, loop, band, pilot_gain, command_noise,
+            shape_speed,
+        )  # fmt: skip
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -309,6 +338,40 @@ def _tuner_lines(
     return lines
 
 
+def _at_gain(v: Vehicle, gain: float) -> Vehicle:
+    """``v`` with the thrust it has at throttle ``gain``: its thrusters' at command ``±gain``
+    (the measured curve's at the battery voltage when it has one), the dead-band over ``gain``."""
+    if gain == 1.0:
+        return v
+    t = v.thruster
+    if v.curve != "linear":
+        curve = curve_by_name(v.curve)
+        down = float(curve.thrust_at(gain, v.battery_voltage))
+        up = -float(curve.thrust_at(-gain, v.battery_voltage))
+    else:
+        down, up = float(t.thrust(gain)), -float(t.thrust(-gain))
+    thr = replace(t, max_down=down, max_up=up, deadband=min(t.deadband / gain, 0.95))
+    return replace(v, thruster=thr)
+
+
+def _gain_noise_lines(full: Vehicle, v: Vehicle, gain: float, budget: float,
+                      phi_cmd: float) -> list[str]:  # fmt: skip
+    """The comments of the pilot gain and the command-noise limit (none when unused)."""
+    lines = []
+    if gain != 1.0:
+        lines.append(
+            f"# throttle gain {gain:g}: thrust {_g(v.thrust_limits[1])} N down, "
+            f"{_g(-v.thrust_limits[0])} N up of the full {_g(full.thrust_limits[1])} / "
+            f"{_g(-full.thrust_limits[0])} N (every number here is sized for it)"
+        )
+    if math.isfinite(budget):
+        lines.append(
+            f"# command noise: (K/phi)(sigma_w + lam sigma_z) <= {budget:g} N -> phi >= "
+            f"{phi_cmd:.4g} m/s"
+        )
+    return lines
+
+
 def _design_for_loop(
     v: Vehicle,
     vehicle: str | Vehicle,
@@ -318,9 +381,14 @@ def _design_for_loop(
     water: str | float | None,
     loop: Loop,
     band: float,
+    pilot_gain: float = 1.0,
+    command_noise: float = math.inf,
+    shape_speed: float = SHAPE_SPEED,
 ) -> Design:
     """The design for the rate it flies (module docstring, second list)."""
     ref_name = vehicle if isinstance(vehicle, str) else v.name
+    full = v
+    v = _at_gain(v, pilot_gain)
     down, up = v.thrust_limits[1], -v.thrust_limits[0]  # N, full thrust down and up
     if math.isinf(down) or math.isinf(up):
         raise DesignError(
@@ -328,7 +396,7 @@ def _design_for_loop(
         )
     m = v.mass  # kg, added mass included
     w_t = terminal_speed_n(down, v.d_l, v.d_q, v.net_weight)
-    v_ref = SHAPE_SPEED * w_t  # m/s
+    v_ref = shape_speed * w_t  # m/s
     a_ref = SHAPE_ACCEL * down / m  # m/s^2
     sigma = DISTURBANCE_FRACTION * down
     eta = 0.05  # m/s^2
@@ -341,14 +409,18 @@ def _design_for_loop(
     sigma_w = estimator_noise(loop)
     phi_delay = k_max * tau / (LAYER_MARGIN * m)
     phi_noise = NOISE_SIGMAS * sigma_w
-    phi = max(phi_delay, phi_noise, 0.01)
+    sigma_z = depth_noise(loop)
+    phi0 = max(phi_delay, phi_noise, 0.01)
+    lam = k_max / (m * phi0) / SLOPE_RATIO  # the sliding motion slower than the layer's loop
+    # the command noise while holding, (K/phi)(sigma_w + lam sigma_z), within the budget: the
+    # layer widens (softer hold), the slope stays (the sliding motion as fast as the loop allows)
+    phi_cmd = k_max * (sigma_w + lam * sigma_z) / command_noise
+    phi = max(phi0, phi_cmd)
     g = k_max / (m * phi)  # 1/s, the layer's loop gain
-    lam = g / SLOPE_RATIO
     lam_max = 1.5 * lam
     rho = m * g * g / 4.0  # N/m
     b_lo, b_hi = -(up - k_max), down - k_max
     step_frac = min(1.0, k * loop.period / (m * phi))  # of the layer one period's full gain moves
-    sigma_z = depth_noise(loop)
     band_qs = 3.0 * sigma_z + k * loop.period / (m * lam) * step_frac  # m
     warnings = []
     if band_qs > band:
@@ -400,7 +472,7 @@ def _design_for_loop(
         f"z_final = {_g(step)}  # m, the step",
         f"# terminal speed at full thrust down: d_l w + d_q w|w| = {_g(down)} N + (W - B) "
         f"-> w_inf = {w_t:.4g} m/s",
-        f"rate_limit = {_g(v_ref)}  # m/s, {SHAPE_SPEED:g} w_inf (shaped: lam is not tied to "
+        f"rate_limit = {_g(v_ref)}  # m/s, {shape_speed:g} w_inf (shaped: lam is not tied to "
         "the step)",
         f"accel_limit = {_g(a_ref)}  # m/s^2, {SHAPE_ACCEL:g} of T_down / m = {_g(down)} N / "
         f"{_g(m)} kg",
@@ -419,9 +491,11 @@ def _design_for_loop(
         f"# layer: g tau <= {LAYER_MARGIN:g} -> phi >= K_max tau / ({LAYER_MARGIN:g} m) = "
         f"{phi_delay:.4g} m/s; noise inside it: phi >= {NOISE_SIGMAS:g} sigma_w = "
         f"{phi_noise:.4g} m/s",
-        f"phi = {_g(phi)}  # m/s, the larger (>= 0.01); layer loop gain g = K_max / (m phi) = "
+        *_gain_noise_lines(full, v, pilot_gain, command_noise, phi_cmd),
+        f"phi = {_g(phi)}  # m/s, the largest (>= 0.01); layer loop gain g = K_max / (m phi) = "
         f"{g:.4g} 1/s",
-        f"lam = {_g(lam)}  # 1/s, g / {SLOPE_RATIO:g}: the sliding motion slower than the layer",
+        f"lam = {_g(lam)}  # 1/s, g / {SLOPE_RATIO:g}: the sliding motion slower than the layer"
+        + (f" (g of phi = {phi0:.4g} m/s, before the command-noise limit)" if phi > phi0 else ""),
         f"# hold band: 3 sigma_z (depth estimate {sigma_z:.3g} m) + the quasi-sliding band "
         f"K T_c / (m lam) x min(1, K T_c / (m phi)) = {band_qs:.4g} m (requested {band:g} m)",
         'switching = "sat"',
@@ -445,6 +519,11 @@ def _design_for_loop(
             "",
             "[estimator]",
             f'kind = "{est}"',
+            *(
+                [f"jerk_psd = {_g(loop.jerk_psd)}  # m^2/s^5, the filter's process noise"]
+                if est == "kalman" and loop.jerk_psd != JERK_PSD
+                else []
+            ),  # fmt: skip
             "",
         ]
     lines += [

@@ -12,7 +12,9 @@ from these (``fuzzysmc.design``; docs/vehicles.md, "Designing for the rate it fl
   measurement noise drives through the constant-acceleration filter's steady-state gain at the
   sensor period (its Riccati and then Lyapunov fixed points: what the law sees while it holds a
   constant depth; the filter's own ``P`` adds its process noise, which a still vehicle does not
-  have) (:func:`estimator_noise`), and likewise the depth estimate's ``σ_z``
+  have), ``model`` the same for the model-driven filter at a constant depth (the commanded
+  thrust is known to it: only its acceleration and bias noise remain, ``bias_psd Q_CA +
+  accel_psd Q_w``) (:func:`estimator_noise`), and likewise the depth estimate's ``σ_z``
   (:func:`depth_noise`).
 """
 
@@ -28,7 +30,7 @@ from fuzzysmc.estimators import ca_process_noise
 __all__ = ["DESIGN_ESTIMATORS", "Loop", "LoopError", "depth_noise", "estimator_noise"]
 
 #: The estimators the design can size a layer for.
-DESIGN_ESTIMATORS = ("none", "difference", "kalman")
+DESIGN_ESTIMATORS = ("none", "difference", "kalman", "model")
 
 
 class LoopError(ValueError):
@@ -46,6 +48,8 @@ class Loop:
     noise_std: float = 0.01  # m, the shipped MS5837-class sensor
     quantisation: float = 0.002  # m
     jerk_psd: float = 0.2  # m^2/s^5, the kalman estimator's default
+    accel_psd: float = 1.0e-3  # m^2/s^3, the model estimator's defaults
+    bias_psd: float = 1.0e-3  # m^2/s^5
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.rate) and self.rate > 0.0):
@@ -124,9 +128,13 @@ def _noise(loop: Loop) -> tuple[float, float]:
     ts = loop.sensor_period
     if loop.estimator == "difference":
         return math.sqrt(r), math.sqrt(2.0 * r) / ts
-    q00, q01, q02, q11, q12, q22 = ca_process_noise(ts, loop.jerk_psd)
+    model = loop.estimator == "model"
+    q00, q01, q02, q11, q12, q22 = ca_process_noise(ts, loop.bias_psd if model else loop.jerk_psd)
     f = np.array([[1.0, ts, 0.5 * ts * ts], [0.0, 1.0, ts], [0.0, 0.0, 1.0]])
     q = np.array([[q00, q01, q02], [q01, q11, q12], [q02, q12, q22]])
+    if model:  # (z, w, b): the bias b is the random walk, the acceleration noise drives w
+        q += loop.accel_psd * np.array([[ts**3 / 3, ts**2 / 2, 0.0], [ts**2 / 2, ts, 0.0],
+                                        [0.0, 0.0, 0.0]])  # fmt: skip
     p = np.diag([r, 1.0, 1.0])
     post = p
     for _ in range(5000):  # the Riccati recursion to its fixed point

@@ -1,11 +1,14 @@
 """The SITL lane against ArduSub SITL (skipped without the binary): sanity, not the verdict.
 
-It runs ``scripts/sitl_lane.py`` at a high ``--speedup`` with shorter flights and checks that the
-user path holds together on the real autopilot with its default parameters: arming confirmed,
-pressure depth read as depth (about 0 at the surface, where the EKF's ``relative_alt`` reads an
-altitude), the excitation kept the vehicle in the water, identify and design ran, and the
-designed controller reached the step. Whether it beats ALT_HOLD is the lane's report
-(``docs/sitl/``), not a test.
+It runs ``scripts/sitl_lane.py --faults --no-alt-hold`` at ``--speedup 5`` with shorter flights
+and checks that the user path holds together on the real autopilot with its default parameters:
+arming confirmed, pressure depth read as depth (about 0 at the surface, where the EKF's
+``relative_alt`` reads an altitude), the excitation kept the vehicle in the water, identify and
+design ran, the design flown by ``fuzzysmc mavlink`` reached the step on SITL's true depth
+(``SIM_STATE``), and the failure modes: a disarm mid-flight leaves the motors neutral, ALT_HOLD
+takes the vehicle into ArduSub's hands, a killed bridge is followed by ArduSub's own hold and
+disarm, and neither resume (re-armed, back in MANUAL) kicks the thrusters or moves the vehicle
+far. Whether it beats ALT_HOLD is the lane's report (``docs/sitl/``), not a test.
 """
 
 from __future__ import annotations
@@ -36,12 +39,19 @@ pytestmark = [
 ]
 
 
+RESUME_PWM_US = 100.0
+"""µs from 1500 in the first second after a resume: half the authority the pilot gain 0.5 leaves
+(±200 µs); a reference or integrator jump would saturate (200 µs)."""
+RESUME_EXCURSION_M = 0.5
+"""m the true depth may move in the 10 s after a resume (the vehicle drifts up while neutral)."""
+
+
 def test_lane_flies_the_user_path_on_sitl(tmp_path: Path) -> None:
     pytest.importorskip("pymavlink")
     out = tmp_path / "lane"
     proc = subprocess.run(
-        [sys.executable, str(SCRIPT), "--out", str(out), "--speedup", "10", "--duration", "60",
-         "--excite-duration", "60", "--surface-time", "20"],
+        [sys.executable, str(SCRIPT), "--out", str(out), "--speedup", "5", "--duration", "60",
+         "--excite-duration", "60", "--surface-time", "20", "--faults", "--no-alt-hold"],
         capture_output=True, text=True, timeout=1500,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -52,9 +62,20 @@ def test_lane_flies_the_user_path_on_sitl(tmp_path: Path) -> None:
     lo, hi = facts["excite_depth_range_m"]
     assert lo > -0.8 and hi < 10.0 and hi - lo > 1.0  # moved, and stayed in the water
     assert (out / "identified.toml").is_file() and (out / "design.toml").is_file()
-    ours = flights["fuzzysmc (identified, designed)"]
-    assert ours["end"] == "duration"
+    ours = flights["fuzzysmc (identified, designed)"]["true"]
+    assert ours["end"] == "duration reached"
     assert facts["step_reached"]["fuzzysmc (identified, designed)"]
     assert ours["max_depth"] < 10.0
-    for name in ("lane.md", "lane.png", "fsmc.csv", "alt_hold.csv", "excite.tlog"):
+    for name in ("lane.md", "lane.png", "fsmc.csv", "fsmc_bridge.csv", "excite.tlog"):
         assert (out / name).is_file(), name
+    ev = {f["event"]: f for f in facts["faults"]}
+    assert set(ev) == {"disarm", "arm", "ALT_HOLD", "MANUAL", "kill"}
+    lo, hi = ev["disarm"]["pwm_after_us"]  # disarmed: the motors at neutral
+    assert not ev["disarm"]["armed_after"] and 1495.0 <= lo <= hi <= 1505.0
+    assert ev["ALT_HOLD"]["armed_after"]  # in ArduSub's hands, armed
+    assert ev["kill"]["disarmed_after_s"] is not None and ev["kill"]["disarmed_after_s"] < 6.0
+    lo, hi = ev["kill"]["pwm_after_us"]  # ArduSub's 3 s hold, then disarmed: neutral
+    assert 1495.0 <= lo <= hi <= 1505.0
+    for resume in ("arm", "MANUAL"):  # no kick on resume, no big excursion
+        assert ev[resume]["max_pwm_step_first_s_us"] <= RESUME_PWM_US, ev[resume]
+        assert ev[resume]["true_depth_excursion_10s_m"] <= RESUME_EXCURSION_M, ev[resume]

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from fuzzysmc.cli.options import EXIT_OK, EXIT_USAGE, add_force
-from fuzzysmc.design import CONTROLLERS, DEFAULT_BAND, DesignError, design
+from fuzzysmc.design import CONTROLLERS, DEFAULT_BAND, SHAPE_SPEED, DesignError, design
 from fuzzysmc.design_rate import DESIGN_ESTIMATORS, Loop, LoopError
 from fuzzysmc.outfile import write_text
 from fuzzysmc.vehicles import VehicleError
@@ -78,6 +78,46 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="heave-rate estimator (default: kalman; none: the true state)",
     )
     loop.add_argument(
+        "--sensor-noise",
+        type=float,
+        default=None,
+        metavar="M",
+        help="depth sensor noise standard deviation (default 0.01 m: an MS5837-class sensor; "
+        "measure yours at rest)",
+    )
+    loop.add_argument(
+        "--jerk-psd",
+        type=float,
+        default=None,
+        metavar="M2/S5",
+        help="the kalman estimator's jerk noise density (default 0.2 m^2/s^5; smaller: a "
+        "smoother, slower estimate)",
+    )
+    loop.add_argument(
+        "--pilot-gain",
+        type=float,
+        default=1.0,
+        metavar="G",
+        help="throttle gain it flies at (ArduSub's PilotGain x JS_THR_GAIN, default 1): the "
+        "thrust available is the thrusters' at command +-G",
+    )
+    loop.add_argument(
+        "--command-noise",
+        type=float,
+        default=math.inf,
+        metavar="N",
+        help="largest standard deviation of the thrust command the estimate's noise may cause "
+        "while holding (default: no limit); widens the boundary layer",
+    )
+    loop.add_argument(
+        "--shape-speed",
+        type=float,
+        default=SHAPE_SPEED,
+        metavar="F",
+        help=f"the shaped step's largest speed, a fraction of the terminal speed (default "
+        f"{SHAPE_SPEED:g})",
+    )
+    loop.add_argument(
         "--band",
         type=float,
         default=DEFAULT_BAND,
@@ -100,11 +140,22 @@ def _water(args: argparse.Namespace) -> str | float | None:
 
 
 def _loop(args: argparse.Namespace) -> Loop | None:
-    """The loop of ``--rate``, ``--sensor-rate``, ``--delay``, ``--estimator`` (None: none given)."""
-    given = (args.rate, args.sensor_rate, args.delay, args.estimator)
+    """The loop of ``--rate``, ``--sensor-rate``, ``--delay``, ``--estimator``, ``--sensor-noise``
+    (None: none given)."""
+    given = (args.rate, args.sensor_rate, args.delay, args.estimator, args.sensor_noise,
+             args.jerk_psd)  # fmt: skip
     if all(x is None for x in given):
         return None
+    noise = args.sensor_noise
+    if noise is not None and not (math.isfinite(noise) and noise >= 0.0):
+        raise LoopError(f"--sensor-noise: must be finite and >= 0 m, got {noise!r}")
+    extra: dict[str, float] = {} if noise is None else {"noise_std": noise}
+    if args.jerk_psd is not None:
+        if not (math.isfinite(args.jerk_psd) and args.jerk_psd > 0.0):
+            raise LoopError(f"--jerk-psd: must be finite and > 0 m^2/s^5, got {args.jerk_psd!r}")
+        extra["jerk_psd"] = args.jerk_psd
     return Loop(
+        **extra,
         rate=100.0 if args.rate is None else args.rate,
         sensor_rate=math.nan if args.sensor_rate is None else args.sensor_rate,
         delay=0.0 if args.delay is None else args.delay,
@@ -122,6 +173,9 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             water=_water(args),
             loop=_loop(args),
             band=args.band,
+            pilot_gain=args.pilot_gain,
+            command_noise=args.command_noise,
+            shape_speed=args.shape_speed,
         )
     except (DesignError, LoopError, VehicleError) as exc:
         for line in getattr(exc, "problems", None) or [str(exc)]:

@@ -18,6 +18,7 @@ from typing import Any, TextIO
 from fuzzysmc.cli.options import add_force, add_set, formatter, overrides
 from fuzzysmc.errors import CommandError
 from fuzzysmc.outfile import claim
+from fuzzysmc.plants.actuator import CURVE_BLEND
 
 __all__ = ["cmd_mavlink", "cmd_mavlink_sim", "register", "vehicle_named"]
 
@@ -197,7 +198,38 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         type=float,
         default=1.0,
         metavar="X",
-        help="clock speed factor, only against mavlink-sim --speed X (default: 1)",
+        help="clock speed factor, only against mavlink-sim --speed X or a SITL's --speedup X "
+        "(default: 1)",
+    )
+    p.add_argument(
+        "--clock",
+        choices=("wall", "autopilot"),
+        default="wall",
+        help="the loop's time: the wall clock (at --speed), or the autopilot's time_boot_ms "
+        "(for a SITL at --speedup: a loaded machine does not keep its speed) (default: wall)",
+    )
+    p.add_argument(
+        "--thrust-map",
+        choices=("linear", "curve"),
+        default="linear",
+        help="thrust to z: the vehicle file's linear limits and dead-band, or its measured "
+        "thruster curve at the battery voltage SYS_STATUS reports (default: linear)",
+    )
+    p.add_argument(
+        "--curve-blend",
+        type=float,
+        default=CURVE_BLEND,
+        metavar="N",
+        help="with --thrust-map curve: the inverse's ramp through its dead-band, N per "
+        f"thruster (default: {CURVE_BLEND:g}; 0 for a dead zone known exactly, e.g. SITL's)",
+    )
+    p.add_argument(
+        "--rest",
+        type=int,
+        choices=(-1, 0, 1),
+        default=0,
+        help="with --thrust-map curve: the side of its dead zone a small request rests "
+        "on, +1 down (a buoyant vehicle), -1 up, 0 the exact inverse (default: 0)",
     )
     p.add_argument(
         "--stepper",
@@ -445,6 +477,10 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         source_system=args.source_system,
         wait=args.wait,
         speed=args.speed,
+        clock=args.clock,
+        thrust_map=args.thrust_map,
+        blend=args.curve_blend,
+        rest=args.rest,
         max_speed=args.max_speed,
         depth_margin=args.depth_margin,
         log=args.log,
@@ -499,6 +535,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             "periods": len(rows),
             "saturated_periods": n_sat,
             "max_lateness": res.max_lateness,
+            "clock_start": res.clock_start if math.isfinite(res.clock_start) else None,
             "counters": c,
             "rates": res.rates,
             "gain": res.gain,

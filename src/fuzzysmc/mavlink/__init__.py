@@ -29,7 +29,15 @@ from fuzzysmc.mavlink.bridge import (
     bridge_loop,
     run_bridge,
 )
-from fuzzysmc.mavlink.clock import Clock, LockStep, LockStepError, TimeSource, Wait, WallClock
+from fuzzysmc.mavlink.clock import (
+    AutopilotClock,
+    Clock,
+    LockStep,
+    LockStepError,
+    TimeSource,
+    Wait,
+    WallClock,
+)
 from fuzzysmc.mavlink.depth import DepthReader
 from fuzzysmc.mavlink.link import SignalFlag, StopFlag
 from fuzzysmc.mavlink.mapping import Z_NEUTRAL, ZCommand, thrust_to_z, z_to_thrust
@@ -89,6 +97,7 @@ __all__ = [
     "VehicleState",
     "Wait",
     "WallClock",
+    "AutopilotClock",
     "ZCommand",
     "bridge_loop",
     "decide",

@@ -14,6 +14,8 @@ import math
 from collections import defaultdict
 from typing import Any
 
+from fuzzysmc.vehicles import Vehicle
+
 __all__ = [
     "ARMED_FLAG",
     "CUSTOM_MODE_ENABLED",
@@ -49,7 +51,7 @@ SUPPORTED_MODES = frozenset({"MANUAL", "STABILIZE"})
 """The modes the bridge commands in: ``MANUAL_CONTROL.z`` goes to the vertical thrusters as
 throttle (``docs/mavlink.md``, "Modes"); in any other mode the bridge sends neutral."""
 MESSAGE_IDS = {"GLOBAL_POSITION_INT": 33, "VFR_HUD": 74, "SCALED_PRESSURE2": 137,
-               "NAMED_VALUE_FLOAT": 251}  # fmt: skip
+               "NAMED_VALUE_FLOAT": 251, "SYS_STATUS": 1}  # fmt: skip
 """MAVLink message ids of the streams the bridge asks for."""
 GAIN_PARAMS = ("JS_GAIN_DEFAULT", "JS_THR_GAIN")
 """The parameters of the throttle's gain: the pilot gain at boot and the throttle's own factor."""
@@ -78,6 +80,8 @@ class VehicleState:
         The last ``NAMED_VALUE_FLOAT`` ``PilotGain`` (``None`` before).
     params
         ``PARAM_VALUE`` values by name.
+    voltage
+        The battery voltage (V) of the last ``SYS_STATUS`` that gave one (``None`` before).
     arrivals
         Arrival times (s) by message kind (only the kinds in :data:`MESSAGE_IDS`).
     """
@@ -88,6 +92,7 @@ class VehicleState:
         self.acks: dict[int, int] = {}
         self.pilot_gain: float | None = None
         self.params: dict[str, float] = {}
+        self.voltage: float | None = None
         self.arrivals: defaultdict[str, list[float]] = defaultdict(list)
 
     def update(self, msg: Any, now: float) -> None:
@@ -100,10 +105,20 @@ class VehicleState:
             self.acks[int(msg.command)] = int(msg.result)
         elif kind == "NAMED_VALUE_FLOAT" and msg.name == "PilotGain":
             self.pilot_gain = float(msg.value)
+        elif kind == "SYS_STATUS" and 0 < int(msg.voltage_battery) < 65535:
+            self.voltage = int(msg.voltage_battery) / 1000.0  # mV; UINT16_MAX: not sent
         elif kind == "PARAM_VALUE":
             self.params[str(msg.param_id)] = float(msg.param_value)
         if kind in MESSAGE_IDS:
             self.arrivals[kind].append(now)
+
+    def map_voltage(self, vehicle: Vehicle, thrust_map: str = "curve") -> float | None:
+        """The battery voltage (V) of ``vehicle``'s thrust map: ``None`` for a linear map (or a
+        vehicle without a measured curve), else the last ``SYS_STATUS`` voltage (the vehicle
+        file's before one arrives)."""
+        if thrust_map == "linear" or vehicle.curve == "linear":
+            return None
+        return self.voltage if self.voltage is not None else vehicle.battery_voltage
 
     @property
     def in_control(self) -> bool:

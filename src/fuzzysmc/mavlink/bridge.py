@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any, Literal, TextIO
 
 from fuzzysmc.mavlink.ardusub import SUPPORTED_MODES, VehicleState, mode_name
-from fuzzysmc.mavlink.clock import Clock, Loop, TimeSource, Wait, WallClock, drive
+from fuzzysmc.mavlink.clock import AutopilotClock, Clock, Loop, TimeSource, Wait, WallClock, drive
 from fuzzysmc.mavlink.depth import DepthReader, DepthSource
 from fuzzysmc.mavlink.link import (
     MAV_TYPE_ONBOARD_CONTROLLER,
@@ -43,6 +43,7 @@ from fuzzysmc.mavlink.plausible import DEPTH_MARGIN, Plausibility
 from fuzzysmc.mavlink.preflight import preflight
 from fuzzysmc.mavlink.records import ControlLog, write_text_atomic
 from fuzzysmc.mavlink.stepper import ControllerStepper, RateEstimator, decide
+from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.reference import Reference
 from fuzzysmc.vehicles import Vehicle
 
@@ -119,8 +120,18 @@ class BridgeOptions:
     wait
         Time (s) each preflight step may take (heartbeat, mode, arming, first depth sample).
     speed
-        Clock speed factor; only against ``fuzzysmc mavlink-sim --speed`` with the same value
-        (ignored when :func:`run_bridge` is given a clock).
+        Clock speed factor; only against ``fuzzysmc mavlink-sim --speed`` or a SITL's
+        ``--speedup`` with the same value (ignored when :func:`run_bridge` is given a clock).
+    clock
+        ``wall`` (the monotonic clock at ``speed``) or ``autopilot`` (the vehicle's
+        ``time_boot_ms``, :class:`~fuzzysmc.mavlink.clock.AutopilotClock`: for a SITL that runs
+        faster than real time, whose speed a loaded machine does not keep).
+    thrust_map, blend, rest
+        ``linear`` (the vehicle file's thrust limits and dead-band) or ``curve``: the vehicle
+        file's measured curve at the battery voltage ``SYS_STATUS`` reports (the file's until it
+        does; linear for a vehicle without one), :func:`~fuzzysmc.mavlink.mapping.allocate`, with
+        ``blend`` the ramp through its dead-band (N per thruster) and ``rest`` the side of its dead
+        zone a small request rests on (``+1`` down, ``-1`` up, ``0`` the exact inverse).
     max_speed
         The heave speed bound (m/s) of the plausibility check; ``None``: twice the vehicle
         file's terminal speed (:mod:`~fuzzysmc.mavlink.plausible`).
@@ -149,6 +160,10 @@ class BridgeOptions:
     source_component: int = 191
     wait: float = 30.0
     speed: float = 1.0
+    clock: Literal["wall", "autopilot"] = "wall"
+    thrust_map: Literal["linear", "curve"] = "linear"
+    blend: float = CURVE_BLEND
+    rest: int = 0
     max_speed: float | None = None
     depth_margin: float = DEPTH_MARGIN
     log: Path | None = None
@@ -178,6 +193,7 @@ class BridgeOutcome:
     max_lateness: float = 0.0  # s, worst delay of a control tick after its scheduled time
     rates: dict[str, float] = field(default_factory=dict)  # Hz, measured before control
     gain: float | None = None  # the throttle gain flown (pilot gain x JS_THR_GAIN)
+    clock_start: float = math.nan  # s, the clock's reading at control's time zero
 
 
 class _Bridge:
@@ -247,6 +263,8 @@ class _Bridge:
             c["bad_data"] += 1
             return
         src, comp = msg.get_srcSystem(), msg.get_srcComponent()
+        if isinstance(self.clock, AutopilotClock) and src == self.sys:
+            self.clock.observe(msg)
         if kind == "HEARTBEAT":
             if msg.type != MAV_TYPE_SUBMARINE:
                 c["foreign"] += 1
@@ -385,7 +403,7 @@ class _Bridge:
         # time zero half a period after the first sample: a sensor whose period is a multiple
         # of ours then delivers each later sample mid-period, not on a tick where the arrival
         # jitter would decide between two ticks (the estimators count periods between samples)
-        self.t0 = self.clock.now() + 0.5 * self.dt
+        self.t0 = self.out.clock_start = self.clock.now() + 0.5 * self.dt
         if self.o.target is not None:  # a live set point: a step from where the vehicle is
             self.reference = Reference("step", z_start=self.depth, z_final=self.o.target)
         self.event(f"control starts at depth {self.depth:.3f} m", 0.0)
@@ -475,7 +493,8 @@ class _Bridge:
             r = (z_d, float(ref.zd_dot[0]), float(ref.zd_ddot[0]))
             d = decide(
                 self.stepper, self.estimator, self.vehicle, t, r, depth, self.vz, self.fresh,
-                u_prev, use_vz, self.gain,
+                u_prev, use_vz, self.gain, self.state.map_voltage(self.vehicle, o.thrust_map),
+                o.blend, o.rest,
             )  # fmt: skip
             self.fresh = False
             if d.status != "ok" and failsafe != d.status:
@@ -516,6 +535,14 @@ def bridge_loop(
     for name, value in (("--telemetry", opts.telemetry), ("--measure", opts.measure)):
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
+    if not (math.isfinite(opts.blend) and opts.blend >= 0.0):
+        raise ValueError(f"--curve-blend: must be finite and >= 0 N, got {opts.blend!r}")
+    if opts.rest not in (-1, 0, 1) or opts.clock not in ("wall", "autopilot"):
+        raise ValueError(
+            f"--rest {opts.rest!r} / --clock {opts.clock!r}: not -1, 0, 1 / wall, autopilot"
+        )
+    if opts.thrust_map not in ("linear", "curve"):
+        raise ValueError(f"--thrust-map: expected linear or curve, got {opts.thrust_map!r}")
     if not (math.isfinite(opts.min_rate) and opts.min_rate >= 0.0):
         raise ValueError(f"--min-rate: must be finite and >= 0 Hz, got {opts.min_rate!r}")
     if opts.set_mode is not None and opts.set_mode.upper() not in SUPPORTED_MODES:
@@ -560,7 +587,9 @@ def run_bridge(
         The exit code (:data:`EXIT_DONE`, :data:`EXIT_FAILSAFE`, 130, 143), the events with their
         times, the message counters and the log (also written to ``opts.log``).
     """
-    clk = clock if clock is not None else WallClock(opts.speed)
+    clk = clock
+    if clk is None:
+        clk = AutopilotClock(opts.speed) if opts.clock == "autopilot" else WallClock(opts.speed)
     with SignalFlag() as sigs:
         loop = bridge_loop(
             opts, stepper, estimator, vehicle, reference, err or sys.stderr, clk, sigs

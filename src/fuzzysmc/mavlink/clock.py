@@ -28,7 +28,17 @@ import time
 from collections.abc import Generator, Sequence
 from typing import Any, NamedTuple, Protocol, TypeVar, runtime_checkable
 
-__all__ = ["Clock", "LockStep", "LockStepError", "Loop", "TimeSource", "Wait", "WallClock", "drive"]
+__all__ = [
+    "AutopilotClock",
+    "Clock",
+    "LockStep",
+    "LockStepError",
+    "Loop",
+    "TimeSource",
+    "Wait",
+    "WallClock",
+    "drive",
+]
 
 T = TypeVar("T")
 
@@ -117,6 +127,64 @@ class WallClock:
         try:
             select.select([fd], [], [], timeout)
         except (OSError, ValueError):  # a closed descriptor: the caller's next read reports it
+            time.sleep(min(timeout, 0.005))
+
+
+class AutopilotClock:
+    """The autopilot's clock: ``time_boot_ms`` of the last message seen (s since its boot).
+
+    For a SITL that runs free at ``--speedup N`` (``speed`` N): a wall clock would drift from it
+    when the machine is loaded (SITL then runs slower than N), this one cannot. Between messages
+    it runs on at ``speed`` times the wall clock for at most ``hold`` s, then stands still until
+    the next message: a loop waiting on it never runs ahead of the autopilot. Before the first
+    message with a boot time it is the scaled wall time since construction. It never decreases.
+    The loop that reads the link feeds it every message (:meth:`observe`).
+    """
+
+    def __init__(self, speed: float = 1.0, hold: float = 0.1) -> None:
+        if not (math.isfinite(speed) and speed > 0.0):
+            raise ValueError(f"speed: must be finite and > 0, got {speed!r}")
+        if not (math.isfinite(hold) and hold >= 0.0):
+            raise ValueError(f"hold: must be finite and >= 0 s, got {hold!r}")
+        self.speed, self.hold = float(speed), float(hold)
+        self._start = time.monotonic()
+        self._boot = math.nan  # s, the last boot time seen
+        self._wall = 0.0  # monotonic time it was seen
+        self._now = 0.0
+
+    def observe(self, msg: Any) -> None:
+        """Take a message's ``time_boot_ms`` (messages without one are ignored)."""
+        boot = getattr(msg, "time_boot_ms", None)
+        if isinstance(boot, int) and not (boot / 1000.0 < self._boot):
+            self._boot, self._wall = boot / 1000.0, time.monotonic()
+
+    def now(self) -> float:
+        """The autopilot's time (s), extrapolated by at most ``hold`` since the last message."""
+        wall = time.monotonic()
+        if math.isnan(self._boot):
+            t = (wall - self._start) * self.speed
+        else:
+            t = self._boot + min((wall - self._wall) * self.speed, self.hold)
+        self._now = max(self._now, t)
+        return self._now
+
+    def _wall_wait(self, until: float) -> float:
+        return min(max(until - self.now(), 0.0), max(self.hold, 0.01)) / self.speed
+
+    def sleep_until(self, t: float) -> None:
+        """Sleep towards ``t``: at most ``hold`` of autopilot time (its time may stand still)."""
+        time.sleep(self._wall_wait(t))
+
+    def wait(self, conn: Any, until: float) -> None:
+        """``select`` on the link's socket for at most ``hold`` of autopilot time."""
+        timeout = self._wall_wait(until)
+        fd = getattr(conn, "fd", None)
+        if fd is None:
+            time.sleep(min(timeout, 0.005))
+            return
+        try:
+            select.select([fd], [], [], timeout)
+        except (OSError, ValueError):
             time.sleep(min(timeout, 0.005))
 
 

@@ -55,9 +55,10 @@ __all__ = [
 
 FLIGHT_COLUMNS = (
     "time [s]", "depth [m]", "ekf_depth [m]", "z_d [m]", "request [N]", "thrust [N]", "z [1]",
-    "pwm [us]", "armed [1]", "mode [1]",
+    "pwm [us]", "armed [1]", "mode [1]", "true_depth [m]",
 )  # fmt: skip
-"""The columns of a flight log (``pwm``: the mean of the vertical motor outputs)."""
+"""The columns of a flight log (``pwm``: the mean of the vertical motor outputs; ``true_depth``:
+a SITL's own, from ``SIM_STATE``, ``nan`` on a real vehicle)."""
 VERTICAL_SERVOS = (5, 6, 7, 8)
 """ArduSub's vertical motor outputs of the ``vectored_6dof`` frame (BlueROV2 Heavy)."""
 
@@ -205,7 +206,7 @@ def flight_row(s: ArduSubSession, t: float, z_d: float, request: float, thrust: 
                z: int) -> tuple[float, ...]:  # fmt: skip
     """One :data:`FLIGHT_COLUMNS` row of the session's current state."""
     return (t, s.depth, -s.ekf_up, z_d, request, thrust, float(z), pwm_mean(s), float(s.armed),
-            float(s.mode if s.mode is not None else -1))  # fmt: skip
+            float(s.mode if s.mode is not None else -1), s.true_depth)  # fmt: skip
 
 
 def fly_manual(

@@ -4,6 +4,7 @@ In this order, after the vehicle's first heartbeat (``docs/mavlink.md``, "Prefli
 
 1. **streams**: ``MAV_CMD_SET_MESSAGE_INTERVAL`` for the depth streams at the telemetry rate
    (``SCALED_PRESSURE2``, ``GLOBAL_POSITION_INT``; ``VFR_HUD`` only when it is the forced source)
+   (``SYS_STATUS`` at 1 Hz when flying a measured thruster curve: its battery voltage)
    and ``PARAM_REQUEST_READ`` of ``JS_GAIN_DEFAULT`` and ``JS_THR_GAIN``, repeated every second of
    the measurement window (a request lost while the autopilot boots is asked again);
 2. **mode** (``--set-mode``): ``MAV_CMD_DO_SET_MODE`` every :data:`RETRY` s until the heartbeat
@@ -97,6 +98,8 @@ def _request_streams(b: Host) -> None:
         kinds.append("VFR_HUD")
     for kind in kinds:
         _command(b, MAV_CMD_SET_MESSAGE_INTERVAL, MESSAGE_IDS[kind], 1e6 / b.o.telemetry)
+    if b.o.thrust_map == "curve" and b.vehicle.curve != "linear":  # its battery voltage, 1 Hz
+        _command(b, MAV_CMD_SET_MESSAGE_INTERVAL, MESSAGE_IDS["SYS_STATUS"], 1e6)
     for name in GAIN_PARAMS:
         if name not in b.state.params:
             b.conn.mav.param_request_read_send(b.sys, b.comp or 1, name.encode(), -1)

@@ -50,6 +50,8 @@ _STREAMS = {
     "SCALED_PRESSURE2": 137,
     "SERVO_OUTPUT_RAW": 36,
     "GLOBAL_POSITION_INT": 33,
+    "SYS_STATUS": 1,
+    "SIM_STATE": 108,
 }
 _P0_SAMPLES = 20
 
@@ -102,6 +104,9 @@ class ArduSubSession:
     ekf_up: float = math.nan  # m, GLOBAL_POSITION_INT.relative_alt (up)
     servos: tuple[int, ...] = ()  # µs, servo1..servo16 raw
     origin: bool = False  # the EKF origin is set (GPS_GLOBAL_ORIGIN received)
+    sim_alt: float = math.nan  # m above sea level: a SITL's true altitude (SIM_STATE.alt)
+    sim_vd: float = math.nan  # m/s, its true vertical speed (SIM_STATE.vd, positive down)
+    sim_surface: float = math.nan  # m above sea level of the water's surface (SITL's home)
     texts: list[tuple[float, str]] = field(default_factory=list)
     _p0_samples: list[float] = field(default_factory=list)
     _tlog: Any = None
@@ -181,6 +186,8 @@ class ArduSubSession:
             self.servos = tuple(int(getattr(msg, f"servo{i}_raw", 0)) for i in range(1, 17))
         elif kind == "NAMED_VALUE_FLOAT" and msg.name == "PilotGain":
             self.pilot_gain = float(msg.value)
+        elif kind == "SIM_STATE":
+            self.sim_alt, self.sim_vd = float(msg.alt), float(msg.vd)
         elif kind == "GPS_GLOBAL_ORIGIN":
             self.origin = True
         elif kind == "STATUSTEXT":
@@ -227,6 +234,12 @@ class ArduSubSession:
         return self._to_depth(self.pressure)
 
     @property
+    def true_depth(self) -> float:
+        """A SITL's true depth (m, positive down): ``sim_surface - SIM_STATE.alt`` (``nan``
+        without either; a real vehicle sends no ``SIM_STATE``)."""
+        return self.sim_surface - self.sim_alt
+
+    @property
     def surface_noise(self) -> float:
         """Standard deviation (m) of the pressure depth over the samples that gave ``p_0``
         (the vehicle still at the surface): the depth sensor's noise."""
@@ -254,6 +267,13 @@ class ArduSubSession:
                 self.system, self.component, _SET_MESSAGE_INTERVAL, 0,
                 _STREAMS[name], 1e6 / hz, 0, 0, 0, 0, 0,
             )  # fmt: skip
+
+    def request_interval(self, name: str, hz: float) -> None:
+        """Ask for one more stream (a name of ``_STREAMS``) at ``hz`` on this link."""
+        self.conn.mav.command_long_send(
+            self.system, self.component, _SET_MESSAGE_INTERVAL, 0,
+            _STREAMS[name], 1e6 / hz, 0, 0, 0, 0, 0,
+        )  # fmt: skip
 
     def manual_control(self, z: int) -> None:
         """``MANUAL_CONTROL`` with only ``z`` (0..1000, 500 neutral, above 500 ascends)."""
