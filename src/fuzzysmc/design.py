@@ -79,7 +79,7 @@ LAYER_MARGIN = 0.5  # g tau <= this: the layer's loop gain times the effective d
 NOISE_SIGMAS = 3.0  # phi >= this many standard deviations of the heave-rate estimate
 SLOPE_RATIO = 4.0  # lam = g / this
 DEFAULT_BAND = 0.05  # m, the hold band the design is checked against
-JERK_PSD = Loop().jerk_psd  # m^2/s^5, the kalman estimator's default (written only when not)
+DEFAULT_LOOP = Loop()  # its estimator's noise densities are written only when not the defaults
 
 
 class DesignError(ValueError):
@@ -338,6 +338,19 @@ def _tuner_lines(
     return lines
 
 
+def _estimator_lines(loop: Loop) -> list[str]:
+    """The estimator's noise densities, when not the defaults."""
+    d = DEFAULT_LOOP
+    if loop.estimator == "kalman" and loop.jerk_psd != d.jerk_psd:
+        return [f"jerk_psd = {_g(loop.jerk_psd)}  # m^2/s^5, the filter's process noise"]
+    if loop.estimator == "model" and (loop.accel_psd, loop.bias_psd) != (d.accel_psd, d.bias_psd):
+        return [
+            f"accel_psd = {_g(loop.accel_psd)}  # m^2/s^3",
+            f"bias_psd = {_g(loop.bias_psd)}  # m^2/s^5",
+        ]
+    return []
+
+
 def _at_gain(v: Vehicle, gain: float) -> Vehicle:
     """``v`` with the thrust it has at throttle ``gain``: its thrusters' at command ``±gain``
     (the measured curve's at the battery voltage when it has one), the dead-band over ``gain``."""
@@ -512,18 +525,14 @@ def _design_for_loop(
     lines += _tuner_lines(controller, lam_max, e_rng, ed_rng, k, "v_ref / lam", "v_ref")
     if est != "none":
         lines += [
-            "[sensor]  # the shipped MS5837-class pressure sensor",
+            "[sensor]  # the depth sensor (default: the shipped MS5837-class one)",
             f"rate = {_g(loop.sensor_hz)}  # Hz",
             f"noise_std = {_g(loop.noise_std)}  # m",
             f"quantisation = {_g(loop.quantisation)}  # m",
             "",
             "[estimator]",
             f'kind = "{est}"',
-            *(
-                [f"jerk_psd = {_g(loop.jerk_psd)}  # m^2/s^5, the filter's process noise"]
-                if est == "kalman" and loop.jerk_psd != JERK_PSD
-                else []
-            ),  # fmt: skip
+            *_estimator_lines(loop),
             "",
         ]
     lines += [

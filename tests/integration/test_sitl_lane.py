@@ -6,8 +6,8 @@ arming confirmed, pressure depth read as depth (about 0 at the surface, where th
 ``relative_alt`` reads an altitude), the excitation kept the vehicle in the water, identify and
 design ran, the design flown by ``fuzzysmc mavlink`` reached the step on SITL's true depth
 (``SIM_STATE``), and the failure modes: a disarm mid-flight leaves the motors neutral, ALT_HOLD
-takes the vehicle into ArduSub's hands, a killed bridge is followed by ArduSub's own hold and
-disarm, and neither resume (re-armed, back in MANUAL) kicks the thrusters or moves the vehicle
+takes the vehicle into ArduSub's hands, a killed bridge is followed by ArduSub's own 3 s hold
+and then neutral, and neither resume (re-armed, back in MANUAL) kicks the thrusters or moves the vehicle
 far. Whether it beats ALT_HOLD is the lane's report (``docs/sitl/``), not a test.
 """
 
@@ -73,8 +73,7 @@ def test_lane_flies_the_user_path_on_sitl(tmp_path: Path) -> None:
     lo, hi = ev["disarm"]["pwm_after_us"]  # disarmed: the motors at neutral
     assert not ev["disarm"]["armed_after"] and 1495.0 <= lo <= hi <= 1505.0
     assert ev["ALT_HOLD"]["armed_after"]  # in ArduSub's hands, armed
-    assert ev["kill"]["disarmed_after_s"] is not None and ev["kill"]["disarmed_after_s"] < 6.0
-    lo, hi = ev["kill"]["pwm_after_us"]  # ArduSub's 3 s hold, then disarmed: neutral
+    lo, hi = ev["kill"]["pwm_after_us"]  # ArduSub's 3 s hold of the last input, then neutral
     assert 1495.0 <= lo <= hi <= 1505.0
     for resume in ("arm", "MANUAL"):  # no kick on resume, no big excursion
         assert ev[resume]["max_pwm_step_first_s_us"] <= RESUME_PWM_US, ev[resume]

@@ -93,6 +93,15 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="the kalman estimator's jerk noise density (default 0.2 m^2/s^5; smaller: a "
         "smoother, slower estimate)",
     )
+    for flag, what in (("--accel-psd", "acceleration (m^2/s^3)"), ("--bias-psd", "bias (m^2/s^5)")):
+        loop.add_argument(
+            flag,
+            type=float,
+            default=None,
+            metavar="PSD",
+            help=f"the model estimator's {what} noise density (default 1e-3; smaller: it leans "
+            "on the model more)",
+        )
     loop.add_argument(
         "--pilot-gain",
         type=float,
@@ -143,17 +152,19 @@ def _loop(args: argparse.Namespace) -> Loop | None:
     """The loop of ``--rate``, ``--sensor-rate``, ``--delay``, ``--estimator``, ``--sensor-noise``
     (None: none given)."""
     given = (args.rate, args.sensor_rate, args.delay, args.estimator, args.sensor_noise,
-             args.jerk_psd)  # fmt: skip
+             args.jerk_psd, args.accel_psd, args.bias_psd)  # fmt: skip
     if all(x is None for x in given):
         return None
     noise = args.sensor_noise
     if noise is not None and not (math.isfinite(noise) and noise >= 0.0):
         raise LoopError(f"--sensor-noise: must be finite and >= 0 m, got {noise!r}")
     extra: dict[str, float] = {} if noise is None else {"noise_std": noise}
-    if args.jerk_psd is not None:
-        if not (math.isfinite(args.jerk_psd) and args.jerk_psd > 0.0):
-            raise LoopError(f"--jerk-psd: must be finite and > 0 m^2/s^5, got {args.jerk_psd!r}")
-        extra["jerk_psd"] = args.jerk_psd
+    for key in ("jerk_psd", "accel_psd", "bias_psd"):
+        value = getattr(args, key)
+        if value is not None:
+            if not (math.isfinite(value) and value > 0.0):
+                raise LoopError(f"--{key.replace('_', '-')}: must be finite and > 0, got {value!r}")
+            extra[key] = value
     return Loop(
         **extra,
         rate=100.0 if args.rate is None else args.rate,
