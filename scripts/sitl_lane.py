@@ -2,7 +2,7 @@
 """The SITL lane: the whole user path against ArduSub SITL with its default parameters.
 
     python scripts/sitl_lane.py --out docs/sitl [--sitl ../shared/ardusub-sitl/bin/ardusub]
-        [--speedup 10] [--home-alt 584] [--step 5] [--duration 90] [--rate 20]
+        [--speedup 10] [--home-alt 584] [--step 5] [--duration 90] [--rate 20] [--faults]
 
 Starts the SITL binary with its default parameter file (``sub-6dof.parm`` beside it) and SITL's
 default home (584 m above sea level) in a temporary directory, on the first free instance
@@ -10,19 +10,26 @@ default home (584 m above sea level) in a temporary directory, on the first free
 
 1. arms (confirmed by the heartbeat, retried while the EKF initialises) in MANUAL;
 2. **excite**: flies the closed-loop-safe excitation (``fuzzysmc excite --closed-loop``'s
-   manoeuvre: a weak depth loop on the vehicle file's prior holding 2.5 m, plus a PRBS), recording
+   manoeuvre: a weak depth loop on the vehicle file's prior holding 3.5 m, plus a PRBS), recording
    a telemetry log ``excite.tlog``; surfaces;
 3. **identify**: ``fuzzysmc identify excite.tlog --vehicle VEHICLE --out identified.toml``;
-4. **design**: ``fuzzysmc design identified.toml --step STEP``, flown at ``--rate``
-   (the scenario's ``simulation.dt`` set to ``1/rate``);
-5. **fly** the step from the surface for ``--duration`` s with that controller (MANUAL,
-   ``MANUAL_CONTROL.z`` through the pilot gain); surfaces;
-6. **ALT_HOLD**: ArduSub's own depth hold on the same step (the depth target sent in ALT_HOLD,
+4. **design**: ``fuzzysmc design identified.toml --step STEP --rate RATE --sensor-rate 10
+   --estimator model --sensor-noise σ --pilot-gain G --command-noise N --shape-speed F`` (σ the
+   pressure depth's noise measured at rest, G the gain the vehicle reports);
+5. **fly** the step from the surface for ``--duration`` s with that design as written, through
+   ``fuzzysmc mavlink`` on SITL's second MAVLink port (``--clock autopilot --speed SPEEDUP
+   --thrust-map curve --curve-blend 0 --rest=1``, the command in ``fsmc_bridge.cmd``) while this
+   script only watches on the first (SITL's true state ``SIM_STATE``, the EKF, the motor
+   outputs); surfaces;
+6. with ``--faults``, flies it again with a disarm and re-arm, ALT_HOLD and back to MANUAL, and
+   the bridge killed (:data:`FAULTS`), and records what the vehicle did (``lane.json`` ``faults``);
+7. **ALT_HOLD**: ArduSub's own depth hold on the same step (the depth target sent in ALT_HOLD,
    :mod:`fuzzysmc.mavlink.outer`), stopped (MANUAL, neutral) beyond ``--abort-depth``;
 
-judges both flights the same way on pressure depth (:mod:`fuzzysmc.mavlink.judge`) and writes
-``lane.md`` (the table), ``lane.json`` (numbers and sanity facts), ``lane.png`` (depth, thrust
-command, PWM against time) and the flight logs into ``--out``. SITL is killed on every exit path
+judges both step flights the same way (:mod:`fuzzysmc.mavlink.judge`) on SITL's true depth, on
+its EKF depth and on the pressure depth (:data:`DEPTHS`) and writes ``lane.md`` (the table),
+``lane.json`` (numbers and sanity facts), ``lane.png`` (depth, thrust command and PWM against
+time) and the flight logs into ``--out``. SITL and the bridge are killed on every exit path
 (normal, error, SIGINT, SIGTERM). Exit 0 when the lane ran (whatever the verdict), 1 when a step
 failed (the message says which), 2 for a usage error.
 """

@@ -85,3 +85,29 @@ def test_design_says_which_water(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert "water_density = 1012.0" in out.read_text()
     assert cli.main(["design", "bluerov2", "--water", "sea"]) == 2
     assert "error: water_density: 'sea' does not apply" in capsys.readouterr().err
+
+
+def test_design_command_noise_gain_and_shape_speed() -> None:
+    """--command-noise widens the layer to the budget exactly, keeping lam; --pilot-gain sizes for
+    the thrust at command +-G (SITL's quadratic curve: G^2 of full); --shape-speed scales v_ref."""
+    from fuzzysmc.design import SLOPE_RATIO
+    from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
+
+    loop = Loop(rate=20.0, sensor_rate=10.0, estimator="model", noise_std=0.084)
+    base = design("ardusub_sitl", step=5.0, controller="smc", loop=loop, pilot_gain=0.5)
+    assert "throttle gain 0.5: thrust 51.48 N down, 51.48 N up of the full 205.92" in base.text
+    quiet = design("ardusub_sitl", step=5.0, controller="smc", loop=loop, pilot_gain=0.5,
+                   command_noise=0.5)  # fmt: skip
+    assert quiet.lam == pytest.approx(base.lam) and quiet.k == pytest.approx(base.k)
+    noise = quiet.k / quiet.phi * (estimator_noise(loop) + quiet.lam * depth_noise(loop))
+    assert noise == pytest.approx(0.5, rel=1e-9) and quiet.phi > base.phi
+    assert base.lam == pytest.approx(base.k / (load_vehicle("ardusub_sitl").mass * base.phi)
+                                     / SLOPE_RATIO)  # fmt: skip
+    fast = design("ardusub_sitl", step=5.0, controller="smc", loop=loop, pilot_gain=0.5,
+                  shape_speed=0.9)  # fmt: skip
+    v_base, v_fast = (d.scenario.reference.rate_limit for d in (base, fast))
+    assert v_fast == pytest.approx(1.8 * v_base, rel=1e-5)
+    with pytest.raises(fuzzysmc.design.DesignError, match="--pilot-gain"):
+        design("ardusub_sitl", step=5.0, pilot_gain=1.5, loop=loop)
+    with pytest.raises(fuzzysmc.design.DesignError, match="need the rate-aware design"):
+        design("ardusub_sitl", step=5.0, command_noise=1.0)

@@ -122,3 +122,31 @@ def test_the_memory_link_carries_mavlink_bytes_through_pymavlink_parsing() -> No
     b.close()
     b.mav.manual_control_send(1, 0, 0, 500, 0, 0)  # a closed end sends nothing
     assert not a.pending()
+
+
+class _Msg:
+    def __init__(self, boot_ms: int | None) -> None:
+        if boot_ms is not None:
+            self.time_boot_ms = boot_ms
+
+
+def test_autopilot_clock_follows_time_boot_ms_and_never_runs_ahead() -> None:
+    import time
+
+    from fuzzysmc.mavlink.clock import AutopilotClock
+
+    clock = AutopilotClock(speed=1000.0, hold=0.1)  # the wall clock would run 1000 x faster
+    assert clock.now() >= 0.0
+    clock.observe(_Msg(30_000))
+    t = clock.now()
+    assert 30.0 <= t <= 30.1  # the autopilot's time, at most ``hold`` ahead
+    time.sleep(0.002)  # 2 s at speed 1000: far more than the hold
+    assert clock.now() == pytest.approx(30.1)  # stands still until the next message
+    clock.observe(_Msg(29_000))  # an older message (another stream) never moves it back
+    clock.observe(_Msg(None))  # a message without a boot time is ignored
+    assert clock.now() == pytest.approx(30.1)
+    clock.observe(_Msg(31_000))
+    assert 31.0 <= clock.now() <= 31.1
+    clock.sleep_until(1e9)  # returns: at most ``hold`` of autopilot time is waited
+    with pytest.raises(ValueError, match="speed"):
+        AutopilotClock(speed=0.0)

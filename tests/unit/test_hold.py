@@ -154,3 +154,28 @@ def test_loop_errors_name_the_flag() -> None:
     with pytest.raises(LoopError, match="--delay"):
         Loop(delay=-1.0)
     assert Loop(rate=20.0, sensor_rate=10.0, delay=0.15).effective_delay == pytest.approx(0.225)
+
+
+def test_estimator_noise_matches_the_model_filter_it_describes() -> None:
+    """The model-driven filter (no damping, no command: the design's linearisation at a hold)
+    against its Riccati fixed point, as for kalman."""
+    from fuzzysmc.estimators import ModelKalman
+
+    loop = Loop(rate=10.0, sensor_rate=10.0, estimator="model", noise_std=0.08, quantisation=0.0)
+    est = ModelKalman(loop.sensor_period, NominalModel(mass=11.0, damping=0.0),
+                      accel_psd=loop.accel_psd, bias_psd=loop.bias_psd,
+                      noise_std=loop.noise_std)  # fmt: skip
+    n_runs, n = 300, 300
+    est.reset(n_runs)
+    rng = np.random.default_rng(12)
+    fresh = np.ones(n_runs, dtype=bool)
+    w_hat = z_hat = np.zeros(n_runs)
+    for _ in range(n):
+        y = 5.0 + loop.noise_std * rng.standard_normal(n_runs)
+        z_hat, w_hat = est.update(y, fresh, np.zeros(n_runs))[:2]
+    assert np.std(w_hat) == pytest.approx(estimator_noise(loop), rel=0.15)
+    assert np.std(z_hat - 5.0) == pytest.approx(depth_noise(loop), rel=0.15)
+    # it leans on the model: a third of the constant-acceleration filter's rate noise here
+    assert estimator_noise(loop) < 0.5 * estimator_noise(
+        dataclasses.replace(loop, estimator="kalman")
+    )
