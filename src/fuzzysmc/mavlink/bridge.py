@@ -61,7 +61,8 @@ __all__ = [
 ]
 
 DEPTH_TIMEOUT = 0.5
-"""No depth sample for longer than this (s) → neutral until depth returns."""
+"""No depth sample for longer than this (s) → neutral until depth returns; a tick later than this
+(the process starved) → on to the present period, the controller and estimator reset."""
 HEARTBEAT_TIMEOUT = 2.0
 """No vehicle heartbeat for longer than this (s) → neutral until it returns (before ArduSub's own
 3 s pilot-input hold ends and it disarms)."""
@@ -123,15 +124,12 @@ class BridgeOptions:
         Clock speed factor; only against ``fuzzysmc mavlink-sim --speed`` or a SITL's
         ``--speedup`` with the same value (ignored when :func:`run_bridge` is given a clock).
     clock
-        ``wall`` (the monotonic clock at ``speed``) or ``autopilot`` (the vehicle's
-        ``time_boot_ms``, :class:`~fuzzysmc.mavlink.clock.AutopilotClock`: for a SITL that runs
-        faster than real time, whose speed a loaded machine does not keep).
+        ``wall`` (monotonic, at ``speed``) or ``autopilot`` (``time_boot_ms``,
+        :class:`~fuzzysmc.mavlink.clock.AutopilotClock`: a SITL faster than real time).
     thrust_map, blend, rest
-        ``linear`` (the vehicle file's thrust limits and dead-band) or ``curve``: the vehicle
-        file's measured curve at the battery voltage ``SYS_STATUS`` reports (the file's until it
-        does; linear for a vehicle without one), :func:`~fuzzysmc.mavlink.mapping.allocate`, with
-        ``blend`` the ramp through its dead-band (N per thruster) and ``rest`` the side of its dead
-        zone a small request rests on (``+1`` down, ``-1`` up, ``0`` the exact inverse).
+        ``linear`` (the vehicle file's limits and dead-band) or ``curve``: its measured curve at
+        the ``SYS_STATUS`` battery voltage (:func:`~fuzzysmc.mavlink.mapping.allocate`; ``blend``
+        N per thruster through the dead-band, ``rest`` the dead zone's side small requests take).
     max_speed
         The heave speed bound (m/s) of the plausibility check; ``None``: twice the vehicle
         file's terminal speed (:mod:`~fuzzysmc.mavlink.plausible`).
@@ -437,6 +435,12 @@ class _Bridge:
                 return
             now = self.clock.now()
             self.out.max_lateness = max(self.out.max_lateness, now - self.t0 - t)
+            if now - self.t0 - t > DEPTH_TIMEOUT:  # starved: on to the present, not replayed
+                k = int((now - self.t0) / dt)
+                self.event(f"late by {now - self.t0 - t:.2f} s: on to {k * dt:.2f} s, reset")
+                t, u_prev = k * dt, 0.0
+                self.stepper.reset()
+                self.estimator.reset()
             ref = reference.sample(t - t_ref)
             z_d = float(ref.z_d[0])
             depth = self.depth
@@ -537,12 +541,10 @@ def bridge_loop(
             raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
     if not (math.isfinite(opts.blend) and opts.blend >= 0.0):
         raise ValueError(f"--curve-blend: must be finite and >= 0 N, got {opts.blend!r}")
-    if opts.rest not in (-1, 0, 1) or opts.clock not in ("wall", "autopilot"):
-        raise ValueError(
-            f"--rest {opts.rest!r} / --clock {opts.clock!r}: not -1, 0, 1 / wall, autopilot"
-        )
-    if opts.thrust_map not in ("linear", "curve"):
-        raise ValueError(f"--thrust-map: expected linear or curve, got {opts.thrust_map!r}")
+    for flag, got, allowed in (("--rest", opts.rest, (-1, 0, 1)), ("--clock", opts.clock, ("wall",
+            "autopilot")), ("--thrust-map", opts.thrust_map, ("linear", "curve"))):  # fmt: skip
+        if got not in allowed:
+            raise ValueError(f"{flag}: expected one of {allowed}, got {got!r}")
     if not (math.isfinite(opts.min_rate) and opts.min_rate >= 0.0):
         raise ValueError(f"--min-rate: must be finite and >= 0 Hz, got {opts.min_rate!r}")
     if opts.set_mode is not None and opts.set_mode.upper() not in SUPPORTED_MODES:

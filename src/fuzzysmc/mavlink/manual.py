@@ -50,6 +50,7 @@ __all__ = [
     "ScheduleThrust",
     "ThrustPolicy",
     "fly_manual",
+    "stop_reason",
     "z_for_gain",
 ]
 
@@ -202,6 +203,18 @@ def pwm_mean(session: ArduSubSession) -> float:
     return sum(session.servos[i - 1] for i in VERTICAL_SERVOS) / len(VERTICAL_SERVOS)
 
 
+def stop_reason(session: ArduSubSession, mode: str, max_depth: float) -> str | None:
+    """Why a flight in ``mode`` must stop now (``disarmed``, ``mode``, ``max_depth``), or ``None``:
+    the one guard of :func:`fly_manual` and :func:`~fuzzysmc.mavlink.outer.fly_outer`."""
+    if not session.armed:
+        return "disarmed"
+    if session.mode != ARDUSUB_MODE_NUMBERS[mode]:
+        return "mode"
+    if session.depth > max_depth:
+        return "max_depth"
+    return None
+
+
 def flight_row(s: ArduSubSession, t: float, z_d: float, request: float, thrust: float,
                z: int) -> tuple[float, ...]:  # fmt: skip
     """One :data:`FLIGHT_COLUMNS` row of the session's current state."""
@@ -236,19 +249,13 @@ def fly_manual(
     t0 = session.boot_time
     last_p = session.pressure_time
     k = 0
-    manual = ARDUSUB_MODE_NUMBERS["MANUAL"]
     try:
         while k * dt <= duration + 1e-9:
             session.wait_boot(t0 + k * dt)
             t = k * dt
-            if not session.armed:
-                out.reason = "disarmed"
-                break
-            if session.mode != manual:
-                out.reason = "mode"
-                break
-            if session.depth > max_depth:
-                out.reason = "max_depth"
+            why = stop_reason(session, "MANUAL", max_depth)
+            if why is not None:
+                out.reason = why
                 break
             fresh = session.pressure_time != last_p
             last_p = session.pressure_time

@@ -19,10 +19,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from fuzzysmc.mavlink.manual import FlightLog, FlightOutcome, flight_row
+from fuzzysmc.mavlink.manual import FlightLog, FlightOutcome, flight_row, stop_reason
 from fuzzysmc.mavlink.mapping import Z_NEUTRAL
 from fuzzysmc.mavlink.records import write_text_atomic
-from fuzzysmc.mavlink.session import ARDUSUB_MODE_NUMBERS, ArduSubSession
+from fuzzysmc.mavlink.session import ArduSubSession
 from fuzzysmc.reference import Reference
 
 __all__ = ["FRAME_GLOBAL_RELATIVE_ALT_INT", "TYPE_MASK_Z_ONLY", "fly_outer", "send_depth_target"]
@@ -69,21 +69,16 @@ def fly_outer(
     dt = 1.0 / rate
     out = FlightOutcome("duration", FlightLog(), t_first_thrust=0.0)
     t0 = session.boot_time
-    alt_hold = ARDUSUB_MODE_NUMBERS["ALT_HOLD"]
     k = 0
     try:
         while k * dt <= duration + 1e-9:
             session.wait_boot(t0 + k * dt)
             t = k * dt
-            if not session.armed:
-                out.reason = "disarmed"
-                break
-            if session.mode != alt_hold:
-                out.reason = "mode"
-                break
-            if session.depth > max_depth:
-                out.reason = "max_depth"
-                session.set_mode("MANUAL")
+            why = stop_reason(session, "ALT_HOLD", max_depth)
+            if why is not None:
+                out.reason = why
+                if why == "max_depth":
+                    session.set_mode("MANUAL")
                 break
             z_d = float(reference.sample(t).z_d[0])
             send_depth_target(session, a_s, z_d)
