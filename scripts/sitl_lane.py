@@ -539,7 +539,7 @@ def _fault_facts(f: Any) -> list[dict[str, Any]]:
         before = (t >= te - 2.0) & (t < te)
         row["pwm_before_us"] = round(float(np.nanmean(pwm[before])), 1) if before.any() else None
         if what in ("disarm", "kill", "ALT_HOLD"):
-            win = (t >= te + (4.0 if what == "kill" else 1.0)) & (t <= te + 6.0)
+            win = (t >= te + (4.0 if what == "kill" else 1.0)) & (t <= te + 5.0)
             row["pwm_after_us"] = [round(float(np.nanmin(pwm[win])), 1),
                                    round(float(np.nanmax(pwm[win])), 1)] if win.any() else None  # fmt: skip
             row["armed_after"] = bool(armed[win].any()) if win.any() else None

@@ -62,7 +62,8 @@ __all__ = [
 
 DEPTH_TIMEOUT = 0.5
 """No depth sample for longer than this (s) → neutral until depth returns; a tick later than this
-(the process starved) → on to the present period, the controller and estimator reset."""
+(the process starved) → on to the present period, the estimator predicting through the skipped
+ones (never replayed: their commands would be stale)."""
 HEARTBEAT_TIMEOUT = 2.0
 """No vehicle heartbeat for longer than this (s) → neutral until it returns (before ArduSub's own
 3 s pilot-input hold ends and it disarms)."""
@@ -436,11 +437,11 @@ class _Bridge:
             now = self.clock.now()
             self.out.max_lateness = max(self.out.max_lateness, now - self.t0 - t)
             if now - self.t0 - t > DEPTH_TIMEOUT:  # starved: on to the present, not replayed
-                k = int((now - self.t0) / dt)
-                self.event(f"late by {now - self.t0 - t:.2f} s: on to {k * dt:.2f} s, reset")
-                t, u_prev = k * dt, 0.0
-                self.stepper.reset()
-                self.estimator.reset()
+                late, skip = now - self.t0 - t, int((now - self.t0) / dt) - k
+                for _ in range(skip):  # the filter predicts through the skipped periods
+                    self.estimator.update(self.depth, False, u_prev)
+                k, t = k + skip, (k + skip) * dt
+                self.event(f"late by {late:.2f} s: {skip} periods skipped")
             ref = reference.sample(t - t_ref)
             z_d = float(ref.z_d[0])
             depth = self.depth
