@@ -526,8 +526,9 @@ def _excite_identify_design(a: argparse.Namespace, s: Any, vehicle: Any, facts: 
 def _fault_facts(f: Any) -> list[dict[str, Any]]:
     """What each fault event did, from the watched rows (time from control start): the vehicle
     neutral after a disarm, in ArduSub's hands after ALT_HOLD, after the kill ArduSub's hold and
-    disarm; on each resume (arm, MANUAL) the largest PWM step from 1500 µs in the first second and
-    the true depth's excursion over the next 10 s."""
+    disarm; on each resume (arm, MANUAL) the largest PWM step from 1500 µs in the first 0.3 s (the
+    resumed command itself) and the first second (the re-based step's descent), and the true
+    depth's excursion over the next 10 s."""
     import numpy as np
 
     t = np.asarray(f.log.column("time"))
@@ -548,6 +549,9 @@ def _fault_facts(f: Any) -> list[dict[str, Any]]:
                 row["disarmed_after_s"] = round(float(off[0] - te), 2) if off.size else None
         else:
             first = (t >= te) & (t <= te + 1.0)
+            start = (t >= te) & (t <= te + 0.3)
+            row["max_pwm_step_first_0.3s_us"] = (round(float(np.nanmax(np.abs(pwm[start] - 1500.0))), 1)
+                                                 if start.any() else None)  # fmt: skip
             ten = (t >= te) & (t <= te + 10.0)
             row["max_pwm_step_first_s_us"] = (round(float(np.nanmax(np.abs(pwm[first] - 1500.0))), 1)
                                               if first.any() else None)  # fmt: skip
