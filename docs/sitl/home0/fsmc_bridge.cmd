@@ -1,0 +1,1 @@
+-m fuzzysmc mavlink design.toml --connect tcp:127.0.0.1:5772 --vehicle ardusub_sitl --rate 20 --duration 90 --arm --set-mode MANUAL --max-depth 15 --density 1024 --telemetry 10 --clock autopilot --speed 2 --thrust-map curve --curve-blend 0 --rest=1 --log fsmc_bridge.csv --json fsmc_bridge.json --force
