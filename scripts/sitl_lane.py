@@ -213,7 +213,9 @@ def _figure(path: Path, flights: dict[str, Any], step: float) -> None:
     fig, ax = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
     for name, f in flights.items():
         t = f.log.column("time")
-        (line,) = ax[0].plot(t, f.log.column("true_depth"), label=f"{name}: true depth (SIM_STATE)")
+        zt = f.log.column("true_depth")
+        z0 = next((x for x in zt if math.isfinite(x)), 0.0)  # zeroed at the start, as judged
+        (line,) = ax[0].plot(t, [x - z0 for x in zt], label=f"{name}: true depth (SIM_STATE)")
         ax[0].plot(t, f.log.column("depth"), color=line.get_color(), lw=0.5, alpha=0.35,
                    label=f"{name}: pressure depth")  # fmt: skip
         ax[2].plot(t, f.log.column("pwm"), label=name)
