@@ -672,7 +672,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: {what}: no such file {path}", file=sys.stderr)
             return 2
     for name in ("speedup", "duration", "rate", "excite_duration", "surface_time", "pressure_rate",
-                 "density"):  # fmt: skip
+                 "density", "command_noise", "shape_speed"):  # fmt: skip
         v = getattr(a, name)
         if not (math.isfinite(v) and v > 0):
             print(f"error: --{name.replace('_', '-')}: must be finite and > 0, got {v}",
