@@ -260,3 +260,26 @@ def test_the_simulators_altitudes_are_above_sea_level_and_zero_before_the_ekf() 
     assert {alt for t, alt, _ in seen if t < 18.0} == {0.0}
     assert {alt for t, alt, _ in seen if t >= 18.0} == {584.0}
     assert replace(SimOptions(listen="x")).home_alt == 584.0
+
+
+def test_a_measured_curve_is_flown_at_the_battery_voltage_sys_status_reports() -> None:
+    """``--thrust-map curve``: the bridge asks for SYS_STATUS and turns each thrust into z through
+    the vehicle's measured curve at the voltage the simulator sends, and the simulator's thrust
+    for that z (the same curve, the same voltage) is the bridge's."""
+    volts = 15.2  # not the vehicle file's 16 V: the map must follow what is reported
+    bo = BridgeOptions(connect="memory", arm=True, duration=20.0, thrust_map="curve")
+    so = SimOptions(listen="memory", noise=0.0, autopilot=QUICK, voltage=volts)
+    run = lockstep(SCENARIO, bo, so)
+    assert run.bridge_code == 0, run.bridge_err
+    assert run.bridge is not None
+    cmds = run.sim_rows("cmd")
+    assert len(cmds) > 100
+    for r in cmds:
+        expected = z_to_thrust(VEHICLE, int(r["z_command"]), 0.5, volts)
+        assert float(r["thrust"]) == pytest.approx(expected, rel=1e-5, abs=1e-9)
+    # the bridge's own thrust for its z is the same curve at that voltage, not the file's 16 V
+    late = [row for row in run.bridge.log.rows if row[0] > 5.0 and row[6] != 500]
+    assert late
+    for row in late[:50]:
+        assert row[5] == pytest.approx(z_to_thrust(VEHICLE, row[6], 0.5, volts), rel=1e-9)
+    assert any(row[5] != pytest.approx(z_to_thrust(VEHICLE, row[6], 0.5, 16.0)) for row in late)

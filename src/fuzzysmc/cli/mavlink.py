@@ -322,6 +322,14 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="stop after this simulated time (default: until Ctrl-C)",
     )
     p.add_argument("--z0", type=float, default=0.0, metavar="M", help="initial depth (m)")
+    p.add_argument(
+        "--voltage",
+        type=float,
+        default=None,
+        metavar="V",
+        help="battery voltage sent in SYS_STATUS (1 Hz); a vehicle with a measured thruster curve "
+        "then thrusts by that curve at it (default: none sent, the linear map)",
+    )
     p.add_argument("--seed", type=int, default=1, help="noise seed (default: 1)")
     p.add_argument("--system", type=int, default=1, metavar="ID", help="system id (default: 1)")
     p.add_argument(
@@ -578,6 +586,7 @@ def cmd_mavlink_sim(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             autopilot=AutopilotOptions(ekf_delay=args.ekf_delay, params=params),
             duration=args.duration,
             z0=args.z0,
+            voltage=args.voltage,
             seed=args.seed,
             system=args.system,
             faults=faults,

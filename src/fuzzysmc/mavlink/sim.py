@@ -163,6 +163,10 @@ class SimOptions:
         The simulated vehicle's ids.
     faults
         Injected faults.
+    voltage
+        Battery voltage (V), sent in ``SYS_STATUS`` at 1 Hz; with a vehicle file whose thrusters
+        have a measured curve the thrust is that curve's at this voltage. ``None``: no
+        ``SYS_STATUS``, the vehicle file's linear map.
     h
         Integration step (s).
     log
@@ -184,6 +188,7 @@ class SimOptions:
     system: int = 1
     component: int = 1
     faults: tuple[Fault, ...] = ()
+    voltage: float | None = None
     h: float = DEFAULT_STEP
     log: Path | None = None
 
@@ -235,6 +240,8 @@ class _Sim:
         if o.rate is not None:
             for name in DEPTH_STREAMS:
                 self.ap.rates[name] = o.rate
+        if o.voltage is not None:
+            self.ap.rates["SYS_STATUS"] = 1.0
         # Pa/m; a vehicle file without a water: fresh water, standard gravity
         rho = vehicle.water_density if math.isfinite(vehicle.water_density) else FRESH
         g = vehicle.gravity if math.isfinite(vehicle.gravity) else STANDARD_GRAVITY
@@ -285,7 +292,7 @@ class _Sim:
             return
         self.catch_up(now)
         self.z_cmd = int(msg.z)
-        self.u_cmd = z_to_thrust(self.v, self.z_cmd, self.ap.gain)
+        self.u_cmd = z_to_thrust(self.v, self.z_cmd, self.ap.gain, self.o.voltage)
         self.last_cmd = self.phys.t
         self.first_cmd = min(self.first_cmd, now)
         self.holding = True
@@ -331,6 +338,11 @@ class _Sim:
         mav = self.conn.mav
         if name == "NAMED_VALUE_FLOAT":
             mav.named_value_float_send(boot_ms, b"PilotGain", self.ap.pilot_gain)
+            return
+        if name == "SYS_STATUS":  # the battery (mV); nothing else of it is simulated
+            v = self.o.voltage
+            mv = 65535 if v is None else int(round(1000.0 * v))  # UINT16_MAX: not measured
+            mav.sys_status_send(0, 0, 0, 0, mv, -1, -1, 0, 0, 0, 0, 0, 0)
             return
         if name == "VFR_HUD" and self.fault("foreign", now):
             self.foreign(boot_ms)
@@ -449,6 +461,7 @@ class _Sim:
 
 def _check(opts: SimOptions) -> None:
     values = [("speed", opts.speed)] + ([("rate", opts.rate)] if opts.rate is not None else [])
+    values += [("voltage", opts.voltage)] if opts.voltage is not None else []
     for name, value in values:
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"--{name}: must be finite and > 0, got {value!r}")
