@@ -30,6 +30,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from fuzzysmc.mavlink.ardusub import (
+    ARMED_FLAG,
+    MAV_CMD_ARM,
+    MAV_CMD_SET_MESSAGE_INTERVAL,
+    MESSAGE_IDS,
+    MODES,
+)
 from fuzzysmc.mavlink.link import MAV_TYPE_ONBOARD_CONTROLLER, MAV_TYPE_SUBMARINE, open_link
 from fuzzysmc.vehicles import Vehicle
 from fuzzysmc.vehicles.water import STANDARD_GRAVITY, WATER_DENSITIES, depth_from_pressure
@@ -41,18 +48,12 @@ __all__ = [
     "StreamRates",
 ]
 
-ARDUSUB_MODE_NUMBERS = {"STABILIZE": 0, "ALT_HOLD": 2, "MANUAL": 19}
+ARDUSUB_MODE_NUMBERS = {name: MODES[name] for name in ("STABILIZE", "ALT_HOLD", "MANUAL")}
 """ArduSub's custom mode numbers of the modes the project flies."""
-_ARMED = 128  # MAV_MODE_FLAG_SAFETY_ARMED
-_SET_MESSAGE_INTERVAL = 511
-_ARM_DISARM = 400
-_STREAMS = {
-    "SCALED_PRESSURE2": 137,
-    "SERVO_OUTPUT_RAW": 36,
-    "GLOBAL_POSITION_INT": 33,
-    "SYS_STATUS": 1,
-    "SIM_STATE": 108,
-}
+_ARMED = ARMED_FLAG
+_SET_MESSAGE_INTERVAL = MAV_CMD_SET_MESSAGE_INTERVAL
+_ARM_DISARM = MAV_CMD_ARM
+_STREAMS = {**MESSAGE_IDS, "SERVO_OUTPUT_RAW": 36, "SIM_STATE": 108}
 _P0_SAMPLES = 20
 
 
