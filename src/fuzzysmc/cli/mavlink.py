@@ -201,20 +201,14 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="clock speed factor, only against mavlink-sim --speed X or a SITL's --speedup X "
         "(default: 1)",
     )
-    p.add_argument(
-        "--clock",
-        choices=("wall", "autopilot"),
-        default="wall",
-        help="the loop's time: the wall clock (at --speed), or the autopilot's time_boot_ms "
-        "(for a SITL at --speedup: a loaded machine does not keep its speed) (default: wall)",
-    )
-    p.add_argument(
-        "--thrust-map",
-        choices=("linear", "curve"),
-        default="linear",
-        help="thrust to z: the vehicle file's linear limits and dead-band, or its measured "
-        "thruster curve at the battery voltage SYS_STATUS reports (default: linear)",
-    )
+    p.add_argument("--clock", choices=("wall", "autopilot"), default="wall",
+                   help="the loop's time: the wall clock (at --speed), or the autopilot's "
+                   "time_boot_ms (a SITL at --speedup X: a loaded machine does not keep its "
+                   "speed) (default: wall)")  # fmt: skip
+    p.add_argument("--thrust-map", choices=("linear", "curve"), default="linear",
+                   help="thrust to z: the vehicle file's linear limits and dead-band, or its "
+                   "measured thruster curve at the battery voltage SYS_STATUS reports "
+                   "(default: linear)")  # fmt: skip
     p.add_argument(
         "--curve-blend",
         type=float,
