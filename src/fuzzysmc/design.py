@@ -63,7 +63,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from fuzzysmc.design_curve import QUIET_SIGMAS, curve_thrusters, quiet_blend
+from fuzzysmc.design_curve import QUIET_SIGMAS, at_gain, curve_thrusters, quiet_blend
 from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
 from fuzzysmc.plants.heave import terminal_speed_n
 from fuzzysmc.plants.sensors import delay_steps
@@ -85,6 +85,7 @@ LAYER_MARGIN = 0.5  # g tau <= this: the layer's loop gain times the effective d
 NOISE_SIGMAS = 3.0  # phi >= this many standard deviations of the heave-rate estimate
 SLOPE_RATIO = 4.0  # lam = g / this
 DEFAULT_BAND = 0.05  # m, the hold band the design is checked against
+DEFAULT_LOOP = Loop()  # its estimator's noise densities are written only when not the defaults
 
 
 class DesignError(ValueError):
@@ -129,6 +130,9 @@ def design(
     loop: Loop | None = None,
     band: float = DEFAULT_BAND,
     linear_map: bool = False,
+    pilot_gain: float = 1.0,
+    command_noise: float = math.inf,
+    shape_speed: float = SHAPE_SPEED,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -155,7 +159,19 @@ def design(
     linear_map
         With ``loop``, design for (and fly) the linear thrust map even when the vehicle names a
         measured thruster curve; by default such a vehicle is designed for its curve at the
-        battery's nominal voltage and the scenario flies it (``[actuator] curve = "vehicle"``).
+        battery's nominal voltage and the scenario flies it (``[actuator] curve = "vehicle"``);
+        at a ``pilot_gain`` below 1 the linear map at that gain is designed for (the MAVLink
+        bridge allocates through the curve).
+    pilot_gain
+        The throttle gain the vehicle flies at (ArduSub's pilot gain times ``JS_THR_GAIN``, in
+        ``(0, 1]``; rate-aware design only): the thrust available is the thrusters' at command
+        ``±pilot_gain`` (through the measured curve, when the vehicle has one).
+    command_noise
+        The standard deviation (N) of the thrust command that the estimate's noise may cause
+        while holding (rate-aware design only; ``inf``: no limit): widens the layer.
+    shape_speed
+        The shaped reference's largest speed, a fraction of the terminal speed (rate-aware
+        design only).
 
     Raises
     ------
@@ -173,11 +189,25 @@ def design(
         )
     if not (math.isfinite(band) and band > 0.0):
         raise DesignError(f"--band: must be finite and > 0 m, got {band!r}")
+    if not (math.isfinite(pilot_gain) and 0.0 < pilot_gain <= 1.0):
+        raise DesignError(f"--pilot-gain: must be in (0, 1], got {pilot_gain!r}")
+    if not (command_noise > 0.0):  # inf allowed: no limit
+        raise DesignError(f"--command-noise: must be > 0 N, got {command_noise!r}")
+    if not (math.isfinite(shape_speed) and 0.0 < shape_speed < 1.0):
+        raise DesignError(f"--shape-speed: must be in (0, 1), got {shape_speed!r}")
+    custom = pilot_gain != 1.0 or math.isfinite(command_noise) or shape_speed != SHAPE_SPEED
+    if loop is None and custom:
+        raise DesignError(
+            "--pilot-gain, --command-noise, --shape-speed: need the rate-aware design (--rate)"
+        )
     if isinstance(vehicle, Vehicle) and water is not None:
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
     if loop is not None:
-        return _design_for_loop(v, vehicle, step, controller, name, water, loop, band, linear_map)
+        return _design_for_loop(
+            v, vehicle, step, controller, name, water, loop, band, linear_map, pilot_gain,
+            command_noise, shape_speed,
+        )  # fmt: skip
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -321,6 +351,37 @@ def _tuner_lines(
     return lines
 
 
+def _estimator_lines(loop: Loop) -> list[str]:
+    """The estimator's noise densities, when not the defaults."""
+    d = DEFAULT_LOOP
+    if loop.estimator == "kalman" and loop.jerk_psd != d.jerk_psd:
+        return [f"jerk_psd = {_g(loop.jerk_psd)}  # m^2/s^5, the filter's process noise"]
+    if loop.estimator == "model" and (loop.accel_psd, loop.bias_psd) != (d.accel_psd, d.bias_psd):
+        return [
+            f"accel_psd = {_g(loop.accel_psd)}  # m^2/s^3",
+            f"bias_psd = {_g(loop.bias_psd)}  # m^2/s^5",
+        ]
+    return []
+
+
+def _gain_noise_lines(full: Vehicle, v: Vehicle, gain: float, budget: float,
+                      phi_cmd: float) -> list[str]:  # fmt: skip
+    """The comments of the pilot gain and the command-noise limit (none when unused)."""
+    lines = []
+    if gain != 1.0:
+        lines.append(
+            f"# throttle gain {gain:g}: thrust {_g(v.thrust_limits[1])} N down, "
+            f"{_g(-v.thrust_limits[0])} N up of the full {_g(full.thrust_limits[1])} / "
+            f"{_g(-full.thrust_limits[0])} N (every number here is sized for it)"
+        )
+    if math.isfinite(budget):
+        lines.append(
+            f"# command noise: (K/phi)(sigma_w + lam sigma_z) <= {budget:g} N -> phi >= "
+            f"{phi_cmd:.4g} m/s"
+        )
+    return lines
+
+
 def _design_for_loop(
     v: Vehicle,
     vehicle: str | Vehicle,
@@ -330,10 +391,15 @@ def _design_for_loop(
     water: str | float | None,
     loop: Loop,
     band: float,
-    linear_map: bool,
+    linear_map: bool = False,
+    pilot_gain: float = 1.0,
+    command_noise: float = math.inf,
+    shape_speed: float = SHAPE_SPEED,
 ) -> Design:
     """The design for the rate it flies (module docstring, second list)."""
     ref_name = vehicle if isinstance(vehicle, str) else v.name
+    full = v
+    v = at_gain(v, pilot_gain)
     down, up = v.thrust_limits[1], -v.thrust_limits[0]  # N, full thrust down and up
     if math.isinf(down) or math.isinf(up):
         raise DesignError(
@@ -344,10 +410,11 @@ def _design_for_loop(
     tau = loop.effective_delay
     sigma_w = estimator_noise(loop)
     phi_noise = NOISE_SIGMAS * sigma_w
+    sigma_z = depth_noise(loop)
     eta = 0.05  # m/s^2, the default sliding margin (controller.eta)
 
     def layer(edge: float, down: float) -> tuple[float, float, float, float, float]:
-        """``(K_req, K, K_max, φ_delay, φ)`` of the design whose gain adds ``edge`` (N)."""
+        """``(K_req, K, K_max, φ_delay, φ0)`` of the design whose gain adds ``edge`` (N)."""
         k_req = 3.0 * DISTURBANCE_FRACTION * down + m * eta  # 3 sigma + m eta
         k = GAIN_FACTOR * k_req + edge
         k_max = 2.0 * k if gain_tuned else k  # N, the largest gain singleton
@@ -355,9 +422,9 @@ def _design_for_loop(
         return k_req, k, k_max, phi_delay, max(phi_delay, phi_noise, 0.01)
 
     edge = v.thruster.deadband * max(down, up)  # N, the wider dead-band edge
-    edge_why = "the linear map's dead-band edge"
+    edge_why = "the dead-band edge"
     act_lines: list[str] = []
-    if v.curve != "linear" and not linear_map:  # its measured curve at the battery's voltage
+    if v.curve != "linear" and not linear_map and pilot_gain == 1.0:  # the curve at the battery
         down = curve_thrusters(v)[0]  # N, full thrust down (the blend does not change it)
 
         def noise(e: float) -> float:  # N, the layer's thrust noise K sigma_w / phi
@@ -377,17 +444,20 @@ def _design_for_loop(
             "",
         ]
     w_t = terminal_speed_n(down, v.d_l, v.d_q, v.net_weight)
-    v_ref = SHAPE_SPEED * w_t  # m/s
+    v_ref = shape_speed * w_t  # m/s
     a_ref = SHAPE_ACCEL * down / m  # m/s^2
     sigma = DISTURBANCE_FRACTION * down
-    k_req, k, k_max, phi_delay, phi = layer(edge, down)
+    k_req, k, k_max, phi_delay, phi0 = layer(edge, down)
+    lam = k_max / (m * phi0) / SLOPE_RATIO  # the sliding motion slower than the layer's loop
+    # the command noise while holding, (K/phi)(sigma_w + lam sigma_z), within the budget: the
+    # layer widens (softer hold), the slope stays (the sliding motion as fast as the loop allows)
+    phi_cmd = k_max * (sigma_w + lam * sigma_z) / command_noise
+    phi = max(phi0, phi_cmd)
     g = k_max / (m * phi)  # 1/s, the layer's loop gain
-    lam = g / SLOPE_RATIO
     lam_max = 1.5 * lam
     rho = m * g * g / 4.0  # N/m
     b_lo, b_hi = -(up - k_max), down - k_max
     step_frac = min(1.0, k * loop.period / (m * phi))  # of the layer one period's full gain moves
-    sigma_z = depth_noise(loop)
     band_qs = 3.0 * sigma_z + k * loop.period / (m * lam) * step_frac  # m
     warnings = []
     est = loop.estimator
@@ -445,7 +515,7 @@ def _design_for_loop(
         f"z_final = {_g(step)}  # m, the step",
         f"# terminal speed at full thrust down: d_l w + d_q w|w| = {_g(down)} N + (W - B) "
         f"-> w_inf = {w_t:.4g} m/s",
-        f"rate_limit = {_g(v_ref)}  # m/s, {SHAPE_SPEED:g} w_inf (shaped: lam is not tied to "
+        f"rate_limit = {_g(v_ref)}  # m/s, {shape_speed:g} w_inf (shaped: lam is not tied to "
         "the step)",
         f"accel_limit = {_g(a_ref)}  # m/s^2, {SHAPE_ACCEL:g} of T_down / m = {_g(down)} N / "
         f"{_g(m)} kg",
@@ -464,9 +534,11 @@ def _design_for_loop(
         f"# layer: g tau <= {LAYER_MARGIN:g} -> phi >= K_max tau / ({LAYER_MARGIN:g} m) = "
         f"{phi_delay:.4g} m/s; noise inside it: phi >= {NOISE_SIGMAS:g} sigma_w = "
         f"{phi_noise:.4g} m/s",
-        f"phi = {_g(phi)}  # m/s, the larger (>= 0.01); layer loop gain g = K_max / (m phi) = "
+        *_gain_noise_lines(full, v, pilot_gain, command_noise, phi_cmd),
+        f"phi = {_g(phi)}  # m/s, the largest (>= 0.01); layer loop gain g = K_max / (m phi) = "
         f"{g:.4g} 1/s",
-        f"lam = {_g(lam)}  # 1/s, g / {SLOPE_RATIO:g}: the sliding motion slower than the layer",
+        f"lam = {_g(lam)}  # 1/s, g / {SLOPE_RATIO:g}: the sliding motion slower than the layer"
+        + (f" (g of phi = {phi0:.4g} m/s, before the command-noise limit)" if phi > phi0 else ""),
         f"# hold band: 3 sigma_z (depth estimate {sigma_z:.3g} m) + the quasi-sliding band "
         f"K T_c / (m lam) x min(1, K T_c / (m phi)) = {band_qs:.4g} m (requested {band:g} m)",
         'switching = "sat"',
@@ -483,7 +555,7 @@ def _design_for_loop(
     lines += _tuner_lines(controller, lam_max, e_rng, ed_rng, k, "v_ref / lam", "v_ref")
     if est != "none":
         lines += [
-            "[sensor]  # the shipped MS5837-class pressure sensor",
+            "[sensor]  # the depth sensor (default: the shipped MS5837-class one)",
             f"rate = {_g(loop.sensor_hz)}  # Hz",
             f"noise_std = {_g(loop.noise_std)}  # m",
             f"quantisation = {_g(loop.quantisation)}  # m",
@@ -492,6 +564,7 @@ def _design_for_loop(
             "",
             "[estimator]",
             f'kind = "{est}"',
+            *_estimator_lines(loop),
             "",
         ]
     lines += [

@@ -12,18 +12,22 @@ the battery's nominal voltage, allocated through the curve's inverse (:mod:`fuzz
   ``N = K σ_w / φ`` (N, the layer's thrust noise at the hold); where the hold needs about zero thrust,
   every crossing of zero reverses the propellers. The design widens the blend until that noise stays
   inside the allocation's dead zone, ``E(f_s) >= QUIET_SIGMAS · N`` (at least the actuator's default
-  blend), as the linear map's wide dead-band does by itself (:func:`quiet_blend`).
+  blend), as the linear map's wide dead-band does by itself (:func:`quiet_blend`);
+* **a throttle gain** below 1 (ArduSub's pilot gain, for a design flown over MAVLink): the thrust at
+  command ``±gain`` and the dead-band over the gain (:func:`at_gain`); such a design keeps the linear
+  map at that gain (the bridge allocates through the curve).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.vehicles import Vehicle
 from fuzzysmc.vehicles.curve import curve_by_name
 
-__all__ = ["QUIET_SIGMAS", "curve_thrusters", "quiet_blend"]
+__all__ = ["QUIET_SIGMAS", "at_gain", "curve_thrusters", "quiet_blend"]
 
 #: The allocation's dead zone spans this many standard deviations of the layer's thrust noise.
 QUIET_SIGMAS = 2.0
@@ -66,3 +70,19 @@ def quiet_blend(
         blend = want
         thr = curve_thrusters(v, blend)
     return blend, thr
+
+
+def at_gain(v: Vehicle, gain: float) -> Vehicle:
+    """``v`` with the thrust it has at throttle ``gain``: its thrusters' at command ``±gain``
+    (the measured curve's at the battery voltage when it has one), the dead-band over ``gain``."""
+    if gain == 1.0:
+        return v
+    t = v.thruster
+    if v.curve != "linear":
+        curve = curve_by_name(v.curve)
+        down = float(curve.thrust_at(gain, v.battery_voltage))
+        up = -float(curve.thrust_at(-gain, v.battery_voltage))
+    else:
+        down, up = float(t.thrust(gain)), -float(t.thrust(-gain))
+    thr = replace(t, max_down=down, max_up=up, deadband=min(t.deadband / gain, 0.95))
+    return replace(v, thruster=thr)

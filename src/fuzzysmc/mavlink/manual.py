@@ -50,14 +50,16 @@ __all__ = [
     "ScheduleThrust",
     "ThrustPolicy",
     "fly_manual",
+    "stop_reason",
     "z_for_gain",
 ]
 
 FLIGHT_COLUMNS = (
     "time [s]", "depth [m]", "ekf_depth [m]", "z_d [m]", "request [N]", "thrust [N]", "z [1]",
-    "pwm [us]", "armed [1]", "mode [1]",
+    "pwm [us]", "armed [1]", "mode [1]", "true_depth [m]",
 )  # fmt: skip
-"""The columns of a flight log (``pwm``: the mean of the vertical motor outputs)."""
+"""The columns of a flight log (``pwm``: the mean of the vertical motor outputs; ``true_depth``:
+a SITL's own, from ``SIM_STATE``, ``nan`` on a real vehicle)."""
 VERTICAL_SERVOS = (5, 6, 7, 8)
 """ArduSub's vertical motor outputs of the ``vectored_6dof`` frame (BlueROV2 Heavy)."""
 
@@ -201,11 +203,23 @@ def pwm_mean(session: ArduSubSession) -> float:
     return sum(session.servos[i - 1] for i in VERTICAL_SERVOS) / len(VERTICAL_SERVOS)
 
 
+def stop_reason(session: ArduSubSession, mode: str, max_depth: float) -> str | None:
+    """Why a flight in ``mode`` must stop now (``disarmed``, ``mode``, ``max_depth``), or ``None``:
+    the one guard of :func:`fly_manual` and :func:`~fuzzysmc.mavlink.outer.fly_outer`."""
+    if not session.armed:
+        return "disarmed"
+    if session.mode != ARDUSUB_MODE_NUMBERS[mode]:
+        return "mode"
+    if session.depth > max_depth:
+        return "max_depth"
+    return None
+
+
 def flight_row(s: ArduSubSession, t: float, z_d: float, request: float, thrust: float,
                z: int) -> tuple[float, ...]:  # fmt: skip
     """One :data:`FLIGHT_COLUMNS` row of the session's current state."""
     return (t, s.depth, -s.ekf_up, z_d, request, thrust, float(z), pwm_mean(s), float(s.armed),
-            float(s.mode if s.mode is not None else -1))  # fmt: skip
+            float(s.mode if s.mode is not None else -1), s.true_depth)  # fmt: skip
 
 
 def fly_manual(
@@ -235,19 +249,13 @@ def fly_manual(
     t0 = session.boot_time
     last_p = session.pressure_time
     k = 0
-    manual = ARDUSUB_MODE_NUMBERS["MANUAL"]
     try:
         while k * dt <= duration + 1e-9:
             session.wait_boot(t0 + k * dt)
             t = k * dt
-            if not session.armed:
-                out.reason = "disarmed"
-                break
-            if session.mode != manual:
-                out.reason = "mode"
-                break
-            if session.depth > max_depth:
-                out.reason = "max_depth"
+            why = stop_reason(session, "MANUAL", max_depth)
+            if why is not None:
+                out.reason = why
                 break
             fresh = session.pressure_time != last_p
             last_p = session.pressure_time
