@@ -8,11 +8,13 @@ Examples
 >>> exc = ModuleNotFoundError("No module named 'pyarrow'", name="pyarrow")
 >>> "pip install 'fuzzysmc[mc]'" in missing_extra(exc)
 True
+>>> install_hint("tune")
+"pip install 'fuzzysmc[tune]' (from a clone of the sources: pip install '.[tune]')"
 """
 
 from __future__ import annotations
 
-__all__ = ["EXTRAS", "missing_extra"]
+__all__ = ["EXTRAS", "install_hint", "missing_extra"]
 
 EXTRAS: dict[str, tuple[tuple[str, ...], str]] = {
     "mc": (("dask", "distributed", "pyarrow"), "Monte Carlo studies, the scenario suite, tuning"),
@@ -23,6 +25,14 @@ EXTRAS: dict[str, tuple[tuple[str, ...], str]] = {
     "tune": (("cma", "pymoo"), "fuzzysmc tune and tune-suite (with the mc extra)"),
 }
 """Extra name -> (top-level modules it provides, what needs them)."""
+
+
+def install_hint(extra: str) -> str:
+    """How to install the extra ``extra``: from the package index, and from a clone of the sources
+    (the one place that says it; every missing-extra message uses it)."""
+    return (
+        f"pip install 'fuzzysmc[{extra}]' (from a clone of the sources: pip install '.[{extra}]')"
+    )
 
 
 def missing_extra(exc: BaseException) -> str | None:
@@ -44,7 +54,7 @@ def missing_extra(exc: BaseException) -> str | None:
                 if root in modules:
                     return (
                         f"this needs the optional dependency {root!r}: "
-                        f"pip install 'fuzzysmc[{extra}]' ({purpose})"
+                        f"{install_hint(extra)}; needed by {purpose}"
                     )
         cur = cur.__cause__ or cur.__context__
     return None

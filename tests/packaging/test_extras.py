@@ -95,3 +95,19 @@ def test_monte_carlo_without_the_extra_exits_2(tmp_path: Path) -> None:
     assert proc.stdout.strip().splitlines()[-1] == "exit 2", proc.stdout + proc.stderr
     assert "pip install 'fuzzysmc[mc]'" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_every_install_hint_names_the_index_and_the_clone() -> None:
+    for extra in EXTRAS:
+        exc = ModuleNotFoundError("x", name=EXTRAS[extra][0][0])
+        hint = missing_extra(exc) or ""
+        assert f"pip install 'fuzzysmc[{extra}]'" in hint, hint
+        assert f"pip install '.[{extra}]'" in hint, hint
+    stated = [  # a message written out (a docstring's ``...`` is documentation, not a message)
+        f"{p.relative_to(REPO).as_posix()}: {line.strip()}"
+        for p in (REPO / "src" / "fuzzysmc").rglob("*.py")
+        if p.name != "extras.py"
+        for line in p.read_text(encoding="utf-8").splitlines()
+        if "pip install 'fuzzysmc[" in line and "``" not in line
+    ]
+    assert not stated, f"install hints written out instead of extras.install_hint: {stated}"

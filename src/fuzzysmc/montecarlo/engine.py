@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
+from fuzzysmc.extras import install_hint
 from fuzzysmc.montecarlo.evaluate import evaluate_chunk
 from fuzzysmc.montecarlo.sampling import Study
 from fuzzysmc.montecarlo.store import StudyStore
@@ -194,7 +195,7 @@ def _run_dask(
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise RuntimeError(
             "Monte Carlo studies on Dask need the 'distributed' package: "
-            "pip install 'fuzzysmc[mc]' (or --workers 0 to run in this process)"
+            f"{install_hint('mc')}, or --workers 0 to run in this process"
         ) from exc
     t0 = time.perf_counter()
     cluster: Any = None

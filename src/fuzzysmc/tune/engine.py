@@ -26,6 +26,7 @@ from typing import Any, TextIO
 import numpy as np
 from numpy.typing import NDArray
 
+from fuzzysmc.extras import install_hint
 from fuzzysmc.limits import BUDGET_MAX
 from fuzzysmc.montecarlo.engine import default_workers
 from fuzzysmc.montecarlo.store import write_atomic
@@ -83,7 +84,7 @@ def open_cluster(workers: int | None, scheduler: str | None) -> tuple[Any, Any, 
         distributed: Any = importlib.import_module("distributed")
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise ModuleNotFoundError(
-            "tuning on Dask needs 'distributed': pip install 'fuzzysmc[mc]' (or --workers 0)",
+            f"tuning on Dask needs 'distributed': {install_hint('mc')}, or --workers 0",
             name="distributed",
         ) from exc
     if scheduler is not None:

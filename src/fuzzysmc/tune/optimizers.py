@@ -15,6 +15,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from fuzzysmc.extras import install_hint
+
 __all__ = ["CMAES", "NSGA2", "Optimizer", "make_optimizer"]
 
 
@@ -40,7 +42,7 @@ def _module(name: str) -> Any:
         return importlib.import_module(name)
     except ImportError as exc:
         raise ModuleNotFoundError(
-            f"tuning needs the optional dependency {name!r}: pip install 'fuzzysmc[tune]'",
+            f"tuning needs the optional dependency {name!r}: {install_hint('tune')}",
             name=name,
         ) from exc
 
