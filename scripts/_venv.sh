@@ -3,6 +3,20 @@
 # commit sets up the same environment on any later day (refresh: bash scripts/lock.sh).
 VENV="${FUZZYSMC_VENV:-.venv}"
 LOCK="$PWD/requirements/ci.txt"
+# What an editable install depends on, as one hash: the build files and the lock, the list of the
+# package's files (the editable install maps the files it saw at install time: a file added, moved or
+# removed since needs a reinstall) and the contents of the C sources (compiled at install time). The
+# Python files' contents are not in it: an editable install reads them live.
+install_fingerprint() {
+  {
+    cat pyproject.toml "$LOCK" CMakeLists.txt 2>/dev/null
+    find src -name __pycache__ -prune -o -type f ! -name '*.pyc' -print 2>/dev/null | LC_ALL=C sort
+    find runtime src \( -path 'runtime/build*' -o -name __pycache__ \) -prune -o -type f \
+      \( -name '*.[ch]' -o -name CMakeLists.txt -o -name '*.cmake' -o -name '*.cmake.in' \) -print 2>/dev/null \
+      | LC_ALL=C sort | while IFS= read -r f; do printf '%s\n' "$f"; cat "$f"; done
+  } | sha256sum | cut -d' ' -f1
+}
+
 ensure_venv() {
   local extras="${1:-}"
   local stamp="$VENV/.fuzzysmc-installed-${extras:-base}"
@@ -10,7 +24,9 @@ ensure_venv() {
     echo "== creating the virtual environment $VENV"
     python3 -m venv "$VENV"
   fi
-  if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ] || [ "$LOCK" -nt "$stamp" ] || [ -n "$(find runtime -newer "$stamp" -name '*.[ch]' -o -newer "$stamp" -name CMakeLists.txt 2>/dev/null | head -1)" ]; then
+  local fingerprint
+  fingerprint="$(install_fingerprint)"
+  if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$fingerprint" ]; then
     local what="fuzzysmc"
     [ -n "$extras" ] && what="fuzzysmc[$extras]"
     echo "== installing $what into $VENV: its dependencies from the package index, and the C"
@@ -22,7 +38,7 @@ ensure_venv() {
     else
       PIP_CONSTRAINT="$LOCK" "$VENV/bin/python" -m pip install --disable-pip-version-check -q -e .
     fi
-    touch "$stamp"
+    printf '%s\n' "$fingerprint" > "$stamp"
     echo "== installed $what into $VENV"
   fi
 }
