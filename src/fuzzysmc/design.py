@@ -55,6 +55,7 @@ validates and passes Theorem 1.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -121,6 +122,7 @@ def design(
     water: str | float | None = None,
     loop: Loop | None = None,
     band: float = DEFAULT_BAND,
+    vehicle_ref: str | None = None,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -144,6 +146,11 @@ def design(
         design above.
     band
         The depth band (m) to hold, checked against the loop's quasi-sliding band.
+    vehicle_ref
+        The vehicle as the scenario's ``vehicle = ...`` names it (default: ``vehicle`` as given,
+        or a :class:`~fuzzysmc.vehicles.Vehicle`'s name). A scenario file reads a relative vehicle
+        path from its own folder: ``fuzzysmc design FILE --out OUT`` gives FILE's path relative
+        to OUT's folder.
 
     Raises
     ------
@@ -165,7 +172,8 @@ def design(
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
     if loop is not None:
-        return _design_for_loop(v, vehicle, step, controller, name, water, loop, band)
+        d = _design_for_loop(v, vehicle, step, controller, name, water, loop, band)
+        return _referred(d, vehicle if isinstance(vehicle, str) else v.name, vehicle_ref)
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -234,8 +242,8 @@ def design(
         f"k = {_g(k)}  # N, {GAIN_FACTOR:g} x the bound",
         f"# holding the depth needs u_hold = dead-band edge {edge:.4g} N + |W - B| {abs(nw):.4g} N;"
         f" phi <= 0.01 dz lam K / u_hold = {phi_db:.4g} m/s keeps the offset within 1 % of dz",
-        f"phi = {_g(phi)}  # m/s, min(5 % of lam dz = {w_s:.4g} m/s (>= 0.01), the dead-band "
-        "bound)",
+        f"phi = {_g(phi)}  # m/s, min(5 % of lam dz = 0.05 x {w_s:.4g} m/s = {0.05 * w_s:.4g} m/s "
+        "(>= 0.01), the dead-band bound)",
         'switching = "sat"',
         'error = "z_minus_zd"',
         "",
@@ -252,7 +260,18 @@ def design(
     sc, gc = _checked(text, name)
     thrust_max = sc.actuator.thrust_max
     water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
-    return Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+    d = Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+    return _referred(d, ref_name, vehicle_ref)
+
+
+def _referred(d: Design, loaded_as: str, vehicle_ref: str | None) -> Design:
+    """``d`` with its ``vehicle = ...`` line naming ``vehicle_ref`` (checked, the design was
+    parsed with the vehicle as it was loaded, ``loaded_as``)."""
+    if vehicle_ref is None or vehicle_ref == loaded_as:
+        return d
+    old = f'vehicle = "{loaded_as}"'
+    assert old in d.text
+    return dataclasses.replace(d, text=d.text.replace(old, f'vehicle = "{vehicle_ref}"', 1))
 
 
 def _checked(text: str, name: str) -> tuple[Scenario, GainCheck]:

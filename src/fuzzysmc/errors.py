@@ -2,12 +2,15 @@
 
 :class:`ProblemsError` is the base of :class:`~fuzzysmc.scenario.ScenarioError`,
 :class:`~fuzzysmc.vehicles.VehicleError` and :class:`~fuzzysmc.identify.IdentifyError` (the CLI
-prints each problem as one ``error:`` line and exits 2).
+prints each problem as one ``error:`` line and exits 2); :func:`did_you_mean` the hint for a
+mistyped name.
 """
 
 from __future__ import annotations
 
-__all__ = ["CommandError", "ProblemsError"]
+import difflib
+
+__all__ = ["CommandError", "ProblemsError", "did_you_mean"]
 
 
 class ProblemsError(ValueError):
@@ -39,3 +42,18 @@ class CommandError(Exception):
     def __init__(self, *lines: str) -> None:
         super().__init__("\n".join(lines))
         self.lines = list(lines)
+
+
+def did_you_mean(word: str, names: list[str]) -> str:
+    """``"; did you mean 'k'?"`` for the name closest to a mistyped ``word`` (difflib's ratio
+    >= 0.6), or ``""`` when none is close.
+
+    Examples
+    --------
+    >>> did_you_mean("fsmcc", ["smc", "fsmc", "pid"])
+    "; did you mean 'fsmc'?"
+    >>> did_you_mean("xyz", ["smc", "fsmc"])
+    ''
+    """
+    close = difflib.get_close_matches(word, names, n=1, cutoff=0.6)
+    return f"; did you mean {close[0]!r}?" if close else ""

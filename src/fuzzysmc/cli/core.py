@@ -172,8 +172,9 @@ def cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def _warnings(sc: Any) -> list[str]:
     import fuzzysmc
+    from fuzzysmc.scenario.sanity import scenario_warnings
 
-    warns = list(fuzzysmc.check_gain(sc).messages())
+    warns = list(fuzzysmc.check_gain(sc).messages()) + scenario_warnings(sc)
     for which in ("slope", "intercept", "gain"):
         spec = getattr(sc.controller, which)
         if spec is not None:
@@ -260,6 +261,30 @@ def _check_out(target: Path, kind: str, inputs: Sequence[Path] = ()) -> None:
     check_target(Path(target), kind=kind, inputs=inputs)
 
 
+def _legend(label: str, manifest: dict[str, Any]) -> str:
+    """A run's legend entry in the comparison figure: its label, controller and ``--set``
+    overrides (``no --set`` when none), so that runs made differently cannot be mistaken."""
+    from fuzzysmc.numtext import NAN_MARK
+    from fuzzysmc.tables import overrides_text
+
+    ov = overrides_text(manifest.get("overrides"))
+    return f"{label}: {manifest.get('controller')}, " + ("no --set" if ov == NAN_MARK else ov)
+
+
+def _compare_title(runs: list[Any]) -> str:
+    """The comparison figure's title: the scenarios and, when they differ, each run's overrides."""
+    from fuzzysmc.numtext import NAN_MARK
+    from fuzzysmc.tables import overrides_text
+
+    scenarios = sorted({str(r.manifest.get("scenario")) for r in runs})
+    overrides = {overrides_text(r.manifest.get("overrides")) for r in runs}
+    head = f"{len(runs)} runs of " + ", ".join(scenarios)
+    if len(overrides) == 1:
+        (ov,) = overrides
+        return head + ("" if ov == NAN_MARK else f", each with --set {ov}")
+    return head + " (different --set overrides: see the legend)"
+
+
 def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc compare``."""
     from fuzzysmc.metrics import METRIC_NAMES, has_sliding_surface
@@ -311,8 +336,11 @@ def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if not args.no_figures:
             from fuzzysmc import plots
 
+            legends = [_legend(lab, r.manifest) for lab, r in zip(labels, runs, strict=True)]
             files = plots.compare_figures(
-                [(lab, r.result) for lab, r in zip(labels, runs, strict=True)], tmp / "figures"
+                list(zip(legends, (r.result for r in runs), strict=True)),
+                tmp / "figures",
+                title=_compare_title(runs),
             )
             figs = [p.relative_to(tmp).as_posix() for p in files]
         write_json(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
@@ -112,6 +113,15 @@ def _loop(args: argparse.Namespace) -> Loop | None:
     )
 
 
+def _vehicle_ref(vehicle: str, target: Path | None) -> str | None:
+    """A vehicle file's path as the scenario written to ``target`` names it: relative to
+    ``target``'s folder, where the scenario loader reads it (None: a shipped name, or stdout)."""
+    p = Path(vehicle)
+    if target is None or not (p.suffix == ".toml" or p.is_file()):
+        return None
+    return Path(os.path.relpath(p.resolve(), target.resolve().parent)).as_posix()
+
+
 def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc design``."""
     try:
@@ -122,6 +132,7 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             water=_water(args),
             loop=_loop(args),
             band=args.band,
+            vehicle_ref=_vehicle_ref(args.vehicle, args.out),
         )
     except (DesignError, LoopError, VehicleError) as exc:
         for line in getattr(exc, "problems", None) or [str(exc)]:

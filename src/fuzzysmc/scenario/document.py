@@ -8,6 +8,7 @@ import json
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
 from typing import Any
 
 from fuzzysmc import limits, paths
@@ -131,8 +132,12 @@ TOP_KEYS = (
 )
 
 
-def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
-    """Validate plain data (a parsed TOML document) into a :class:`Scenario`.
+def scenario_from_dict(
+    data: Mapping[str, Any], source: str = "", base_dir: Path | None = None
+) -> Scenario:
+    """Validate plain data (a parsed TOML document) into a :class:`Scenario`; a relative
+    ``vehicle`` file path is read from ``base_dir`` (the scenario file's folder; ``None``: the
+    current directory).
 
     Raises
     ------
@@ -140,7 +145,7 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = "") -> Scenario:
         Listing every problem, each prefixed with its dotted key.
     """
     problems: list[str] = []
-    data = with_vehicle(data, problems)  # vehicle = "NAME": its values as the defaults
+    data = with_vehicle(data, problems, base_dir)  # vehicle = "NAME": its values as the defaults
     r = Reader(data, "", problems)
     r.expect(*TOP_KEYS)
     name = TOP_FIELDS["name"](r, "name", "custom")

@@ -15,6 +15,7 @@ from fuzzysmc.scenario.specs import ScenarioError
 from fuzzysmc.scenario.vehicle import assumption_lines
 
 __all__ = [
+    "blame_overrides",
     "ineffective_overrides",
     "list_scenarios",
     "load_scenario",
@@ -115,7 +116,8 @@ def load_scenario(
     *,
     allow_unused: bool = False,
 ) -> Scenario:
-    """Load a shipped scenario by name (``"paper_case1_smc"``) or a TOML file by path.
+    """Load a shipped scenario by name (``"paper_case1_smc"``) or a TOML file by path; a
+    relative ``vehicle = "file.toml"`` in it is read from the scenario file's folder.
 
     Parameters
     ----------
@@ -142,14 +144,46 @@ def load_scenario(
         data = tomlinput.loads(text)
     except (tomllib.TOMLDecodeError, tomlinput.TomlInputError) as exc:
         raise ScenarioError([f"malformed TOML: {exc}"], str(path)) from None
-    if overrides:
-        data = apply_overrides(data, overrides, source=str(path))
-    sc = scenario_from_dict(data, str(path))
-    if overrides and not allow_unused:
+    base = path.parent  # a relative vehicle path is read from the scenario file's folder
+    if not overrides:
+        return scenario_from_dict(data, str(path), base)
+    try:
+        sc = scenario_from_dict(apply_overrides(data, overrides, source=str(path)), str(path), base)
+    except ScenarioError as exc:
+        raise blame_overrides(exc, overrides, str(name_or_path)) from None
+    if not allow_unused:
         problems = ineffective_overrides(sc, overrides)
         if problems:
-            raise ScenarioError(problems, str(path))
+            raise ScenarioError(problems, f"--set on {name_or_path}")
     return sc
+
+
+def blame_overrides(
+    exc: ScenarioError, overrides: Mapping[str, Any], scenario: str
+) -> ScenarioError:
+    """``exc`` blamed on the ``--set`` option where its problems are about an override (the key,
+    a table above it or a key below it): when every problem is, the error's source is
+    ``--set on SCENARIO`` instead of the scenario file; otherwise each such problem ends with
+    ``(from --set)``. The problems keep their ``"dotted.key: message"`` form.
+
+    Examples
+    --------
+    >>> e = ScenarioError(["controller.kk: unknown key", "plant.mass: must be > 0"], "a.toml")
+    >>> blame_overrides(e, {"controller.kk": 3}, "a.toml").problems[0]
+    'controller.kk: unknown key (from --set)'
+    >>> str(blame_overrides(ScenarioError(["controller.kk: unknown key"]), {"controller.kk": 3}, "a"))
+    '--set on a: controller.kk: unknown key'
+    """
+    keys = [str(k) for k in overrides]
+
+    def ours(problem: str) -> bool:
+        key = problem.split(":", 1)[0].strip()
+        return any(key == k or key.startswith(k + ".") or k.startswith(key + ".") for k in keys)
+
+    if all(ours(p) for p in exc.problems):
+        return ScenarioError(exc.problems, f"--set on {scenario}")
+    marked = [f"{p} (from --set)" if ours(p) else p for p in exc.problems]
+    return ScenarioError(marked, exc.source)
 
 
 def scenario_assumptions(
@@ -168,7 +202,7 @@ def scenario_assumptions(
     data = tomlinput.loads(path.read_text(encoding="utf-8"))
     if overrides:
         data = apply_overrides(data, overrides, source=str(path))
-    return assumption_lines(data)
+    return assumption_lines(data, path.parent)
 
 
 def parse_override(text: str) -> tuple[str, Any]:

@@ -275,6 +275,9 @@ def read_controller(r: Reader | None) -> ControllerSpec:
     )
     f = CONTROLLER_FIELDS
     kind = f["kind"](r, "kind", default.kind)
+    kind_ok = (
+        r.data.get("kind", default.kind) == kind
+    )  # an unknown kind: no advice about the default
     lam = f["lam"](r, "lam", default.lam)
     k = f["k"](r, "k", default.k)
     phi = f["phi"](r, "phi", default.phi)
@@ -288,7 +291,8 @@ def read_controller(r: Reader | None) -> ControllerSpec:
     if offset_tab is not None:
         if not KINDS[kind].takes_offset:
             takers = " or ".join(repr(k.name) for k in KINDS.values() if k.takes_offset)
-            r.fail("offset", f"offset removal needs kind = {takers} (kind is {kind!r})")
+            if kind_ok:
+                r.fail("offset", f"offset removal needs kind = {takers} (kind is {kind!r})")
         else:
             offset = _read_offset(offset_tab)
     tuners = {w: _read_tuner(r.table(w), w) for w in TUNERS}
@@ -297,7 +301,7 @@ def read_controller(r: Reader | None) -> ControllerSpec:
         which = info.section
         assert which is not None and info.fields is not None and info.spec_type is not None
         tab = r.table(which)
-        if tab is not None and kind != info.name:
+        if tab is not None and kind != info.name and kind_ok:
             r.fail(which, f"only used with kind = {info.name!r} (kind is {kind!r})")
         section_specs[which] = (
             read_section(tab, info.spec_type, info.fields)
@@ -307,7 +311,7 @@ def read_controller(r: Reader | None) -> ControllerSpec:
     r.finish()
     active = [w for w, t in tuners.items() if t is not None]
     tuned = [k.name for k in KINDS.values() if k.takes_tuners]
-    if not KINDS[kind].takes_tuners and active:
+    if not KINDS[kind].takes_tuners and active and kind_ok:
         r.fail(
             "kind",
             f"{kind!r} takes no tuners, but {', '.join(active)} given; use kind = "

@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 from typing import Any, TypeVar
 
 from fuzzysmc import limits, tomlinput
+from fuzzysmc.errors import did_you_mean
 from fuzzysmc.plants.current import Current
 from fuzzysmc.plants.depth import PayloadDrop
 from fuzzysmc.plants.waves import Waves
@@ -132,8 +133,9 @@ class Reader:
             return default
         v = self.raw(name)
         if v not in choices:
+            guess = did_you_mean(v, [str(c) for c in choices]) if isinstance(v, str) else ""
             opts = ", ".join(repr(c) for c in choices)
-            self.fail(name, f"must be one of {opts}, got {show(v)}")
+            self.fail(name, f"must be one of {opts}, got {show(v)}{guess}")
             return default
         return v  # type: ignore[no-any-return]
 
@@ -157,9 +159,14 @@ class Reader:
 
     def finish(self) -> None:
         for extra in sorted(set(self.data) - self.seen):
-            known = ", ".join(sorted(self.seen | set(self._known)))
+            names = sorted(self.seen | set(self._known))
             shown = tomlinput.key_text(extra)  # quoted unless a bare TOML key
-            self.fail(shown, f"unknown key (known here: {known})" if known else "unknown key")
+            guess = did_you_mean(extra, names)
+            if guess:
+                self.fail(shown, f"unknown key{guess}")
+            else:
+                known = ", ".join(names)
+                self.fail(shown, f"unknown key (known here: {known})" if known else "unknown key")
 
     _known: tuple[str, ...] = ()
 

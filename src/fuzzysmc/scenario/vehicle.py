@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from fuzzysmc.vehicles import Vehicle, VehicleError, load_vehicle
@@ -43,6 +44,7 @@ __all__ = [
     "WATER_KEY",
     "assumption_lines",
     "thruster_actuator",
+    "vehicle_location",
     "vehicle_tables",
     "with_vehicle",
 ]
@@ -104,11 +106,14 @@ def _merge(base: Mapping[str, Any], top: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def with_vehicle(data: Mapping[str, Any], problems: list[str]) -> Mapping[str, Any]:
+def with_vehicle(
+    data: Mapping[str, Any], problems: list[str], base_dir: Path | None = None
+) -> Mapping[str, Any]:
     """``data`` with its ``vehicle`` key replaced by the vehicle's tables (the file's keys win).
 
-    A bad vehicle name or file is reported in ``problems`` as ``vehicle: ...`` and ``data`` is
-    returned without the key.
+    A relative vehicle file path is read from ``base_dir``, the folder of the scenario file that
+    names it (``None``: the current directory). A bad vehicle name or file is reported in
+    ``problems`` as ``vehicle: ...`` and ``data`` is returned without the key.
     """
     if "vehicle" not in data:
         act = data.get("actuator")
@@ -127,7 +132,7 @@ def with_vehicle(data: Mapping[str, Any], problems: list[str]) -> Mapping[str, A
             return {k: v for k, v in data.items() if k != WATER_KEY}
         return data
     rest = {k: v for k, v in data.items() if k not in ("vehicle", WATER_KEY)}
-    v = _vehicle(data, problems)
+    v = _vehicle(data, problems, base_dir)
     if v is None:
         return rest
     tables = vehicle_tables(v)
@@ -156,13 +161,35 @@ def _curve_actuator(v: Vehicle, curve: Any, problems: list[str]) -> dict[str, An
     return out
 
 
-def _vehicle(data: Mapping[str, Any], problems: list[str]) -> Vehicle | None:
+def vehicle_location(name: str, base_dir: Path | None) -> str | Path:
+    """Where the scenario's ``vehicle = name`` is read from: a shipped name as it is, a relative
+    file path (a ``.toml`` name, or a file that exists there) inside ``base_dir``, the scenario
+    file's folder (``None``: the current directory).
+
+    Examples
+    --------
+    >>> vehicle_location("bluerov2_heavy", Path("runs"))
+    'bluerov2_heavy'
+    >>> vehicle_location("../v/fitted.toml", Path("runs")).as_posix()
+    'runs/../v/fitted.toml'
+    """
+    p = Path(name)
+    if base_dir is None or p.is_absolute():
+        return name
+    inside = base_dir / p
+    return inside if p.suffix == ".toml" or inside.is_file() else name
+
+
+def _vehicle(
+    data: Mapping[str, Any], problems: list[str], base_dir: Path | None = None
+) -> Vehicle | None:
     """The scenario's vehicle (its ``vehicle`` and ``water_density`` keys), or ``None`` with the
     problem reported."""
     name = data["vehicle"]
     if not isinstance(name, str) or not name:
         problems.append(f"vehicle: expected a vehicle name or file, got {name!r}")
         return None
+    where = vehicle_location(name, base_dir)
     water = data.get(WATER_KEY)
     if water is not None and (isinstance(water, bool) or not isinstance(water, str | int | float)):
         problems.append(
@@ -170,14 +197,20 @@ def _vehicle(data: Mapping[str, Any], problems: list[str]) -> Vehicle | None:
         )
         return None
     try:
-        return load_vehicle(name, water=water)
+        return load_vehicle(where, water=water)
     except VehicleError as exc:
         mine = f"{WATER_KEY}:"
-        problems.extend(p if p.startswith(mine) else f"vehicle: {p}" for p in exc.problems)
+        looked = ""
+        if isinstance(where, Path) and not where.is_file():
+            looked = (
+                f" (looked for {str(where.resolve())!r}: a relative path is read from the "
+                "folder of the scenario file that names it)"
+            )
+        problems.extend(p if p.startswith(mine) else f"vehicle: {p}{looked}" for p in exc.problems)
         return None
 
 
-def assumption_lines(data: Mapping[str, Any]) -> list[str]:
+def assumption_lines(data: Mapping[str, Any], base_dir: Path | None = None) -> list[str]:
     """What a scenario (its parsed TOML, before validation) assumes, one line each: its vehicle's
     water and net weight (or that it has no vehicle, :data:`NO_VEHICLE`) and the sign of the
     disturbance (:data:`D_SIGN`).
@@ -189,7 +222,7 @@ def assumption_lines(data: Mapping[str, Any]) -> list[str]:
     """
     if "vehicle" not in data:
         return [NO_VEHICLE, D_SIGN]
-    v = _vehicle(data, [])
+    v = _vehicle(data, [], base_dir)
     if v is None:  # an invalid vehicle: validation reports it
         return [D_SIGN]
     line = f"vehicle {v.name}: {v.water}, net weight W - B = {v.net_weight:+.3g} N (positive sinks)"
