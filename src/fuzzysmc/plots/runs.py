@@ -106,8 +106,13 @@ def nominal_slope(
     return float(result.signals["lam"][0]) if "lam" in result.signals else 0.2
 
 
-def compare_figures(runs: Sequence[tuple[str, Result]], directory: Path) -> list[Path]:
-    """Overlay figures of several runs (depth, error, thrust, |s|); returns the files written."""
+def compare_figures(
+    runs: Sequence[tuple[str, Result]], directory: Path, title: str | None = None
+) -> list[Path]:
+    """Overlay figures of several runs (depth, error, thrust, |s|); returns the files written.
+
+    Each run's label is its legend entry (``fuzzysmc compare`` puts the run's controller and
+    ``--set`` overrides in it); ``title`` (default: the labels joined by "vs") heads the figure."""
     files: list[Path] = []
     with pyplot() as plt:
         fig, axs = plt.subplots(2, 2, figsize=(9.0, 5.8), sharex=True)
@@ -135,6 +140,6 @@ def compare_figures(runs: Sequence[tuple[str, Result]], directory: Path) -> list
             ax.set_xlabel("time t (s)")
         axs[0, 0].legend(loc="best")
         axs[1, 1].legend(loc="best")
-        fig.suptitle("comparison")
+        fig.suptitle(title if title is not None else " vs ".join(lab for lab, _ in runs))
         files += save_figure(plt, fig, directory, "comparison")
     return files
