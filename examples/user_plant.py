@@ -7,10 +7,15 @@ heavier as it dives: ``W - B(z) = (W - B0) + ρ g V0 κ z``. This script gives t
 ``acceleration(t, z, w, u, d)``), designs the controller with ``fuzzysmc design`` for the
 BlueROV2 Heavy, and compares the depth held with and without the compression.
 
-Run: ``python examples/user_plant.py`` (prints a small table; no files written).
+Run: ``python examples/user_plant.py`` (prints a small table; no files written). The user plants
+run in the python backend, about a minute each: the script says on stderr which run it is on and
+how long each took.
 """
 
 from __future__ import annotations
+
+import sys
+import time
 
 import numpy as np
 from numpy.typing import NDArray
@@ -48,12 +53,21 @@ def main(t_final: float | None = None) -> dict[str, tuple[float, float]]:
         sc = sc.with_overrides({"simulation.t_final": t_final})
     out: dict[str, tuple[float, float]] = {}
     print(f"{'hull':<28} {'z(end) m':>9} {'mean u, last 20 s (N)':>22}")
-    for label, plant in (
+    runs = (
         ("rigid (built-in model)", None),
         ("rigid (user plant)", CompressibleHull(kappa=0.0)),
         ("compressible, 1 %/10 m", CompressibleHull(kappa=0.001)),
-    ):
+    )
+    for i, (label, plant) in enumerate(runs, 1):
+        backend = "python backend" if plant else "C runtime when built"
+        print(
+            f"[{i}/{len(runs)}] {label}: {sc.simulation.t_final:g} s simulated ({backend}) ...",
+            file=sys.stderr,
+            flush=True,
+        )
+        t0 = time.perf_counter()
         res = fuzzysmc.simulate(sc, plant=plant) if plant else fuzzysmc.simulate(sc)
+        print(f"[{i}/{len(runs)}] done in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
         tail = res.time >= res.time[-1] - 20.0
         out[label] = (float(res.z[-1]), float(np.mean(res.traces["u_applied"][tail])))
         print(f"{label:<28} {out[label][0]:9.3f} {out[label][1]:22.2f}")

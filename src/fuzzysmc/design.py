@@ -123,6 +123,7 @@ def design(
     loop: Loop | None = None,
     band: float = DEFAULT_BAND,
     vehicle_ref: str | None = None,
+    vary: float | None = None,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -151,6 +152,11 @@ def design(
         or a :class:`~fuzzysmc.vehicles.Vehicle`'s name). A scenario file reads a relative vehicle
         path from its own folder: ``fuzzysmc design FILE --out OUT`` gives FILE's path relative
         to OUT's folder.
+    vary
+        A relative model error (e.g. ``0.1``: ±10 %): the scenario gets a ``[montecarlo]``
+        section whose runs draw the plant's mass ``m + m_a`` and quadratic damping ``d_q`` from
+        the vehicle's values ±``vary`` (the controller keeps the vehicle's), for
+        ``fuzzysmc montecarlo`` and ``fuzzysmc tune``; ``None``: no section.
 
     Raises
     ------
@@ -171,9 +177,13 @@ def design(
     if isinstance(vehicle, Vehicle) and water is not None:
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
+    if vary is not None and not (math.isfinite(vary) and 0.0 < vary < 1.0):
+        raise DesignError(f"--vary: must be between 0 and 100 %, got {100.0 * vary:g} %")
     if loop is not None:
         d = _design_for_loop(v, vehicle, step, controller, name, water, loop, band)
-        return _referred(d, vehicle if isinstance(vehicle, str) else v.name, vehicle_ref)
+        return _referred(
+            _varied(d, v, vary), vehicle if isinstance(vehicle, str) else v.name, vehicle_ref
+        )
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -261,7 +271,33 @@ def design(
     thrust_max = sc.actuator.thrust_max
     water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
     d = Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
-    return _referred(d, ref_name, vehicle_ref)
+    return _referred(_varied(d, v, vary), ref_name, vehicle_ref)
+
+
+def _varied(d: Design, v: Vehicle, vary: float | None) -> Design:
+    """``d`` with the ``[montecarlo]`` section of ``vary`` (see :func:`design`)."""
+    if vary is None:
+        return d
+    pct = f"{100.0 * vary:g} %"
+    text = "\n".join(
+        [
+            d.text.rstrip("\n"),
+            "",
+            f"[montecarlo]  # the model's error: m + m_a and d_q +-{pct} (fuzzysmc design --vary)",
+            "runs = 200",
+            "seed = 7",
+            "",
+            "[montecarlo.vary]  # the plant varies; the controller keeps the vehicle's model",
+            f"mass = {{ low = {_g((1.0 - vary) * v.mass)}, high = {_g((1.0 + vary) * v.mass)}, "
+            f'profile = "constant" }}  # kg, m + m_a = {_g(v.mass)} +-{pct}',
+            f"damping = {{ low = {_g((1.0 - vary) * v.d_q)}, high = {_g((1.0 + vary) * v.d_q)}, "
+            f'profile = "constant" }}  # N s^2/m^2, d_q = {_g(v.d_q)} +-{pct}',
+            'seed = "per_run"',
+            "",
+        ]
+    )
+    sc, _ = _checked(text, d.scenario.name)
+    return dataclasses.replace(d, text=text, scenario=sc)
 
 
 def _referred(d: Design, loaded_as: str, vehicle_ref: str | None) -> Design:

@@ -248,7 +248,8 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"status {m['status']}\n"
     )
     surface = has_sliding_surface(res)
-    for k in ("t_reach", "t_band", "t_settle", "overshoot_pct", "iae", "effort", "u_peak"):
+    shown = ("t_reach", "t_band", "t_settle", "overshoot_pct", "iae", "chattering", "reversals")
+    for k in (*shown, "effort", "u_peak"):
         out.write(f"  {METRIC_LABELS[k]:<24} {metric_text(k, m[k], sliding_surface=surface)}\n")
     out.write(f"wrote {target}\n")
     return EXIT_OK
@@ -272,17 +273,24 @@ def _legend(label: str, manifest: dict[str, Any]) -> str:
 
 
 def _compare_title(runs: list[Any]) -> str:
-    """The comparison figure's title: the scenarios and, when they differ, each run's overrides."""
-    from fuzzysmc.numtext import NAN_MARK
+    """The comparison figure's title: the runs' scenarios, the ``--set`` overrides every run has
+    and whether the runs differ in others (each run's own are in the legend)."""
     from fuzzysmc.tables import overrides_text
 
-    scenarios = sorted({str(r.manifest.get("scenario")) for r in runs})
-    overrides = {overrides_text(r.manifest.get("overrides")) for r in runs}
-    head = f"{len(runs)} runs of " + ", ".join(scenarios)
-    if len(overrides) == 1:
-        (ov,) = overrides
-        return head + ("" if ov == NAN_MARK else f", each with --set {ov}")
-    return head + " (different --set overrides: see the legend)"
+    scenarios = list(dict.fromkeys(str(r.manifest.get("scenario")) for r in runs))
+    sets = [
+        set((dict(r.manifest.get("overrides") or {})).items())
+        if isinstance(r.manifest.get("overrides"), dict)
+        else set()
+        for r in runs
+    ]
+    common = set.intersection(*sets) if sets else set()
+    title = f"{len(runs)} runs of " + ", ".join(scenarios)
+    if common:
+        title += f"; every run with --set {overrides_text(dict(common))}"
+    if any(s != common for s in sets):
+        title += "; other --set overrides in the legend"
+    return title
 
 
 def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:

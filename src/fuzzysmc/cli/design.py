@@ -85,6 +85,14 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="M",
         help=f"depth band to hold, checked against the rate (default {DEFAULT_BAND:g} m)",
     )
+    p.add_argument(
+        "--vary",
+        type=float,
+        default=None,
+        metavar="PCT",
+        help="add a [montecarlo] section: the plant's m + m_a and d_q +-PCT %% of the vehicle's "
+        "(its fit's uncertainty), the controller's model kept (default: none)",
+    )
     p.add_argument("--out", type=Path, default=None, metavar="FILE", help="scenario TOML to write")
     add_force(p)
     p.set_defaults(func=cmd_design)
@@ -133,6 +141,7 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             loop=_loop(args),
             band=args.band,
             vehicle_ref=_vehicle_ref(args.vehicle, args.out),
+            vary=None if args.vary is None else args.vary / 100.0,
         )
     except (DesignError, LoopError, VehicleError) as exc:
         for line in getattr(exc, "problems", None) or [str(exc)]:

@@ -50,9 +50,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     p.add_argument("--connect", required=True, metavar="URL", help="pymavlink connection URL")
     p.add_argument(
         "--vehicle",
-        default="bluerov2_heavy",
+        default=None,
         metavar="VEHICLE",
-        help="vehicle file giving the vertical thrust map (default: bluerov2_heavy)",
+        help="vehicle file giving the vertical thrust map (default: the scenario file's "
+        "vehicle = ..., else bluerov2_heavy)",
     )
     p.add_argument(
         "--rate",
@@ -310,6 +311,24 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     p.set_defaults(func=cmd_mavlink_sim)  # fmt: skip
 
 
+def _scenario_vehicle(scenario: str, err: TextIO) -> str:
+    """``--vehicle``'s default: the ``vehicle = ...`` of the scenario file (a relative path from
+    the file's folder), else ``bluerov2_heavy``, said on ``err``."""
+    from fuzzysmc import tomlinput
+    from fuzzysmc.scenario import resolve_scenario_path
+    from fuzzysmc.scenario.vehicle import vehicle_location
+
+    path = resolve_scenario_path(scenario)
+    try:
+        named = tomlinput.loads(path.read_text(encoding="utf-8")).get("vehicle")
+    except (OSError, ValueError):  # the scenario's own load reports it
+        named = None
+    if isinstance(named, str) and named:
+        return str(vehicle_location(named, path.parent))
+    err.write(f"note: {scenario} names no vehicle: --vehicle bluerov2_heavy assumed\n")
+    return "bluerov2_heavy"
+
+
 def vehicle_named(name: str) -> Any:
     """The vehicle ``name`` (shipped or a file); its problems as a :class:`CommandError` (exit 2)."""
     from fuzzysmc.vehicles import VehicleError, load_vehicle
@@ -406,6 +425,8 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     _finite_positive("--measure", args.measure)
     if args.min_rate is not None and not (math.isfinite(args.min_rate) and args.min_rate >= 0):
         raise CommandError(f"--min-rate: must be finite and >= 0, got {args.min_rate}")
+    if args.vehicle is None:
+        args.vehicle = _scenario_vehicle(args.scenario, err)
     for option, path in (("--log", args.log), ("--json", args.json)):
         if path is not None:  # before the flight: a refusal comes first
             inputs = [args.scenario, *([args.vehicle] if args.vehicle else [])]

@@ -266,9 +266,11 @@ def _report(
         return EXIT_INPUT
     for c, d in summary["controllers"].items():
         iae = d["metrics"]["iae"]["mean"]
+        chat = d["metrics"].get("chattering", {}).get("mean")
+        chattering = "" if chat is None else f", chattering {number_text(chat, 4)} N/s"
         print(
             f"  {c:>16}: failure rate {d['failure_rate']:.3f}{failure_text(d)}, mean IAE "
-            f"{number_text(iae, 4)} m s",
+            f"{number_text(iae, 4)} m s{chattering}",
             file=err,
         )
     print(f"report: {where / 'summary.md'}", file=err)

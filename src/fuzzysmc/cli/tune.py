@@ -234,9 +234,14 @@ def cmd_tune(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     t = summary["tuned"]
     obj = t["training"]["objectives"][0]
     val = t.get("validation", {}).get("objectives", [None])[0]
+    means = t.get("validation", t["training"])["means"]
     out.write(
         f"tuned {problem.kind} on {sc.name}: {problem.objectives[0].text} = {obj:.6g} (training), "
         f"{'n/a' if val is None else f'{val:.6g}'} (validation); {args.out}/summary.md\n"
+        f"  mean IAE {means['iae']:.4g} m s, chattering {means['chattering']:.4g} N/s, "
+        f"reversals {means['reversals']:.4g}/min ("
+        + ("validation" if "validation" in t else "training")
+        + " runs)\n"
     )
     return EXIT_OK
 

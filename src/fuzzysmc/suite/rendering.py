@@ -52,8 +52,8 @@ def _rows_of(board: Mapping[str, Any], key: str) -> list[dict[str, Any]]:
 
 
 def overview_markdown(board: Mapping[str, Any]) -> str:
-    """Two compact tables, controllers × scenarios: mean IAE with its rank, and chattering / effort
-    (the trade-off); the README's leaderboard."""
+    """Two compact tables, controllers × scenarios: mean IAE with its rank, and chattering /
+    thrust reversals / effort (what the error costs the thrusters); the README's leaderboard."""
     keys = list(board["scenarios"])
     controllers = list(board["controllers"])
     cells: dict[tuple[str, str], dict[str, Any]] = {
@@ -82,13 +82,15 @@ def overview_markdown(board: Mapping[str, Any]) -> str:
 
     def chatter_effort(r: Mapping[str, Any]) -> str:
         m = r["metrics"]
-        return f"{fmt(m['chattering']['mean'])} / {fmt(m['effort']['mean'])}"
+        rev = fmt(m["reversals"]["mean"]) if "reversals" in m else "—"
+        return f"{fmt(m['chattering']['mean'])} / {rev} / {fmt(m['effort']['mean'])}"
 
     vehicles = "| *vehicle* | " + " | ".join(board["scenarios"][k]["vehicle"] for k in keys) + " |"
     lines += [vehicles, *table(iae_rank)]
     lines += [
         "",
-        "Chattering (N/s, total variation of the command per second) / effort (N s, ∫|u| dt), means:",
+        "Chattering (N/s, total variation of the command per second) / thrust reversals (1/min, "
+        "sign changes of the thrust per minute) / effort (N s, ∫|u| dt), means:",
         "",
         head,
         sep,

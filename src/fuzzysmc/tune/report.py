@@ -44,6 +44,22 @@ def front_metrics(history: TuneHistory) -> tuple[Any, Any]:
     return means, front
 
 
+#: The metrics every summary shows beside the objectives, as means over the runs: the error and
+#: what the thrusters pay for it (a bang-bang controller can win on IAE alone).
+SHOWN = ("iae", "chattering", "reversals")
+_SHOWN_LABELS = {
+    "iae": "IAE (m s)",
+    "chattering": "chattering (N/s)",
+    "reversals": "reversals (1/min)",
+}
+
+
+def _means(metrics: Any) -> dict[str, float]:
+    """Means over the runs (rows) of ``metrics`` (columns :data:`COLUMNS`) of :data:`SHOWN`."""
+    with np.errstate(all="ignore"):
+        return {m: float(np.nanmean(metrics[:, COLUMNS.index(m)])) for m in SHOWN}
+
+
 def _history_table(problem: TuneProblem, h: TuneHistory) -> Any:
     import pyarrow as pa
 
@@ -98,6 +114,7 @@ def summary_data(
                 "objectives": list(h.objectives[0]),
                 "violations": list(h.violations[0]),
                 "feasible": bool(h.feasible[0]),
+                "means": _means(h.metrics[0]),
             },
         },
         "tuned": {
@@ -107,6 +124,7 @@ def summary_data(
                 "objectives": list(h.objectives[chosen]),
                 "violations": list(h.violations[chosen]),
                 "feasible": bool(h.feasible[chosen]),
+                "means": _means(h.metrics[chosen]),
             },
         },
         "seconds": h.seconds,
@@ -117,6 +135,7 @@ def summary_data(
             "objectives": v.objectives,
             "violations": v.violations,
             "feasible": v.feasible,
+            "means": _means(v.metrics),
             "per_run": {c: [float(x) for x in v.metrics[:, i]] for i, c in enumerate(COLUMNS)},
         }
     if len(objs) >= 2 and h.feasible.any():
@@ -146,15 +165,19 @@ def _summary_md(s: dict[str, Any]) -> str:
         f"Objectives: {', '.join(s['objectives'])}. Constraints: "
         f"{', '.join(s['constraints']) or 'none'}.",
         "",
-        "| | set | " + " | ".join(s["objectives"]) + " | constraints hold |",
-        "|---|---|" + "---|" * len(s["objectives"]) + "---|",
+        "| | set | "
+        + " | ".join([*s["objectives"], *(f"mean {_SHOWN_LABELS[m]}" for m in SHOWN)])
+        + " | constraints hold |",
+        "|---|---|" + "---|" * (len(s["objectives"]) + len(SHOWN)) + "---|",
     ]
     for key in ("hand_picked", "tuned"):
         for part in ("training", "validation"):
             if part not in s[key]:
                 continue
             d = s[key][part]
-            vals = " | ".join(_fmt(v) for v in d["objectives"])
+            vals = " | ".join(
+                [*(_fmt(v) for v in d["objectives"]), *(_fmt(d["means"][m]) for m in SHOWN)]
+            )
             lines.append(
                 f"| {key.replace('_', '-')} | {part} | {vals} | "
                 f"{'yes' if d['feasible'] else 'NO'} |"
@@ -178,12 +201,8 @@ def _summary_md(s: dict[str, Any]) -> str:
             f"Pareto front: {len(s['pareto']['evals'])} points, hypervolume "
             f"{_fmt(s['pareto']['hypervolume'])} (reference point {ref}).",
         ]
-    lines += [
-        "",
-        "Files: `tuned.toml` (runs as is), `history.parquet`, `plots/convergence.png`, "
-        "`plots/pareto.png`.",
-        "",
-    ]
+    plots = ", `plots/convergence.png`, `plots/pareto.png`" if s.get("figures", True) else ""
+    lines += ["", f"Files: `tuned.toml` (runs as is), `history.parquet`{plots}.", ""]
     return "\n".join(lines)
 
 
@@ -269,6 +288,7 @@ def write_outputs(
     s = summary_data(
         problem, h, chosen, validations, method=method, seed=seed, budget=budget, engine=engine
     )
+    s["figures"] = figures
     _text(root / "summary.json", json_text(s))
     _text(root / "summary.md", _summary_md(s))
     if figures:
