@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from fuzzysmc.jsonio import json_text
+from fuzzysmc.metrics import METRIC_UNITS
 from fuzzysmc.montecarlo.plots import pyplot, save_figure
 from fuzzysmc.montecarlo.store import write_atomic
 from fuzzysmc.numtext import number_text
@@ -28,7 +29,7 @@ from fuzzysmc.tune.engine import TuneHistory
 from fuzzysmc.tune.problem import COLUMNS, TuneProblem
 from fuzzysmc.tune.selection import Validation, hypervolume, pareto_front
 
-__all__ = ["front_metrics", "summary_data", "write_outputs"]
+__all__ = ["front_metrics", "objective_label", "summary_data", "write_outputs"]
 
 
 def _text(path: Path, text: str) -> None:
@@ -58,6 +59,23 @@ def _means(metrics: Any) -> dict[str, float]:
     """Means over the runs (rows) of ``metrics`` (columns :data:`COLUMNS`) of :data:`SHOWN`."""
     with np.errstate(all="ignore"):
         return {m: float(np.nanmean(metrics[:, COLUMNS.index(m)])) for m in SHOWN}
+
+
+def objective_label(objective: Any) -> str:
+    """An objective's axis label with its unit: the metric's (``mean(iae) (m s)``) when it is
+    one metric's statistic, else a note that the weighted terms mix units.
+
+    Examples
+    --------
+    >>> from fuzzysmc.scenario.tune import parse_objective
+    >>> objective_label(parse_objective("mean(iae)"))
+    'mean(iae) (m s)'
+    """
+    metrics = {m for _, m in objective.terms}
+    if len(metrics) == 1:
+        (m,) = metrics
+        return f"{objective.text} ({METRIC_UNITS.get(m, '')})".replace(" ()", "")
+    return f"{objective.text} (terms in their own SI units)"
 
 
 def _history_table(problem: TuneProblem, h: TuneHistory) -> Any:
@@ -206,6 +224,22 @@ def _summary_md(s: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _log_if_wide(ax: Any, axis: str, values: Any) -> None:
+    """A log scale on ``axis`` when the finite positive ``values`` span more than a decade (a
+    narrower range on a log axis shows one tick label, or none); linear otherwise."""
+    from matplotlib import ticker
+
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if not (v.size and v.min() > 0.0 and v.max() > 10.0 * v.min()):
+        return
+    (ax.set_yscale if axis == "y" else ax.set_xscale)("log")
+    which = ax.yaxis if axis == "y" else ax.xaxis
+    which.set_major_locator(ticker.LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    which.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    which.set_minor_formatter(ticker.NullFormatter())
+
+
 def _plots(root: Path, problem: TuneProblem, h: TuneHistory, chosen: int) -> None:
     plt = pyplot()
     (root / "plots").mkdir(exist_ok=True)
@@ -227,11 +261,9 @@ def _plots(root: Path, problem: TuneProblem, h: TuneHistory, chosen: int) -> Non
     hp = "hand-picked" + ("" if feas[0] else " (infeasible)")
     if math.isfinite(first[0]):
         ax.axhline(first[0], color="tab:orange", ls="--", lw=1, label=hp)
-    ax.set_xlabel("evaluation")
-    ax.set_ylabel(problem.objectives[0].text)
-    shown = first[np.isfinite(first)]
-    if shown.size and shown.min() > 0:
-        ax.set_yscale("log")
+    ax.set_xlabel("evaluation (candidate number)")
+    ax.set_ylabel(objective_label(problem.objectives[0]))
+    _log_if_wide(ax, "y", first)
     n_bad = int((~feas).sum())
     ax.set_title(f"{problem.kind} on {problem.study.base.name}: {n_bad} of {len(feas)} infeasible")
     ax.legend(fontsize=8)
@@ -255,8 +287,8 @@ def _plots(root: Path, problem: TuneProblem, h: TuneHistory, chosen: int) -> Non
         ax.plot(means[chosen, j], means[chosen, 0], "*", color="tab:red", ms=12, label="tuned")
         ax.set_xlabel(f"mean {name}")
         ax.set_ylabel("mean IAE (m s)")
-        ax.set_xscale("symlog", linthresh=1.0)
-        ax.set_yscale("log")
+        _log_if_wide(ax, "x", means[:, j])
+        _log_if_wide(ax, "y", means[:, 0])
     axes[0].legend(fontsize=8)
     del front
     fig.suptitle(f"{problem.kind} on {problem.study.base.name} (training runs)")
