@@ -93,20 +93,29 @@ def _bins(values: Any) -> tuple[Any, bool]:
 
 
 def _label_worst(ax: Any, points: list[tuple[float, float, int]], top: float) -> None:
-    """One label per run id, stacked where labels would overlap (close in x on the axis)."""
+    """One label per run id, never two on one row where they could overlap: the labels of the
+    runs on the diverged line each get their own row below it (in order of x, joined to their
+    point by a thin line); the others are stacked where they are close in x and in y."""
     best: dict[int, tuple[float, float]] = {}
     for x, y, run in points:
         if run not in best or y > best[run][1]:
             best[run] = (x, y)
     lo, hi = ax.get_xlim()
-    near = 0.07 * (hi - lo)
+    near = 0.12 * (hi - lo)
     placed: list[tuple[float, float, int]] = []
-    for run, (x, y) in sorted(best.items(), key=lambda kv: kv[1]):
-        level = sum(
-            1 for px, py, _ in placed if abs(px - x) < near and abs(py - y) < 1e-9 + 0.05 * abs(top)
-        )
-        placed.append((x, y, run))
+    on_line = 0
+    for run, (x, y) in sorted(best.items(), key=lambda kv: (kv[1][0], kv[1][1])):
         down = y >= top  # on the diverged line: labels go below it, inside the axes
+        if down:
+            level = on_line
+            on_line += 1
+        else:
+            level = sum(
+                1
+                for px, py, _ in placed
+                if abs(px - x) < near and abs(py - y) < 1e-9 + 0.05 * abs(top)
+            )
+            placed.append((x, y, run))
         dy = -(9 + 8 * level) if down else 3 + 8 * level
         ax.annotate(
             str(run),
