@@ -2,8 +2,9 @@
 
 The commands are read from the README's first ``bash`` block under "## Quick start", so a command
 added there is exercised with no edit here. They run in order in a temporary directory (they write
-``runs/``, ``results/``, ``build/`` and a scenario file relative to it), through the installed
-console entry point.
+``runs/``, ``results/`` and ``build/``, which git ignores, and nothing else), through the
+installed console entry point. The README writes them as the activated environment runs them
+(``fuzzysmc ...`` after ``source .venv/bin/activate``).
 """
 
 from __future__ import annotations
@@ -17,7 +18,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-PREFIX = ".venv/bin/fuzzysmc "
+PREFIX = "fuzzysmc "
+SET_UP = ("bash scripts/", "source .venv/bin/activate")
+OUTPUTS = {"runs", "results", "build"}  # ignored by git (.gitignore)
 
 
 def quickstart_commands() -> list[str]:
@@ -28,7 +31,7 @@ def quickstart_commands() -> list[str]:
     out = []
     for line in block.group(1).splitlines():
         cmd = line.split("  #", 1)[0].strip()
-        if not cmd or cmd.startswith("bash scripts/"):
+        if not cmd or cmd.startswith(SET_UP):
             continue
         assert cmd.startswith(PREFIX), f"README quick start: unexpected command {cmd!r}"
         out.append(cmd[len(PREFIX) :])
@@ -53,6 +56,13 @@ def test_every_quickstart_command_runs(tmp_path: Path) -> None:
         )
         assert proc.returncode == 0, f"fuzzysmc {cmd}\n{proc.stdout[-1500:]}\n{proc.stderr[-1500:]}"
         assert "warning: controller.k" not in proc.stderr, cmd  # no ineffective knob in the README
+        assert "do not increase in the order" not in proc.stderr, cmd  # no inverted rules
+    left = {p.name for p in tmp_path.iterdir()}
+    assert left <= OUTPUTS, (
+        f"the quick start leaves {sorted(left - OUTPUTS)} in the repository root"
+    )
+    ignored = (ROOT / ".gitignore").read_text(encoding="utf-8").split()
+    assert all(f"{d}/" in ignored for d in OUTPUTS)
 
 
 @pytest.mark.slow
