@@ -60,10 +60,15 @@ validates and passes Theorem 1.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 from fuzzysmc.design_curve import QUIET_SIGMAS, at_gain, curve_thrusters, quiet_blend
+from fuzzysmc.design_lines import estimator_lines as _estimator_lines
+from fuzzysmc.design_lines import gain_noise_lines as _gain_noise_lines
+from fuzzysmc.design_lines import num as _g
+from fuzzysmc.design_lines import tuner_lines as _tuner_lines
 from fuzzysmc.design_rate import Loop, depth_noise, estimator_noise
 from fuzzysmc.plants.heave import terminal_speed_n
 from fuzzysmc.plants.sensors import delay_steps
@@ -85,7 +90,6 @@ LAYER_MARGIN = 0.5  # g tau <= this: the layer's loop gain times the effective d
 NOISE_SIGMAS = 3.0  # phi >= this many standard deviations of the heave-rate estimate
 SLOPE_RATIO = 4.0  # lam = g / this
 DEFAULT_BAND = 0.05  # m, the hold band the design is checked against
-DEFAULT_LOOP = Loop()  # its estimator's noise densities are written only when not the defaults
 
 
 class DesignError(ValueError):
@@ -110,13 +114,6 @@ class Design:
     warnings: tuple[str, ...] = ()  # what the loop cannot do (printed by the CLI)
 
 
-def _g(x: float) -> str:
-    """A TOML number with 6 significant digits (``inf`` as TOML's)."""
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    return f"{float(f'{x:.6g}')!r}"
-
-
 def _water_toml(water: str | float) -> str:
     return f'"{water}"' if isinstance(water, str) else _g(float(water))
 
@@ -133,6 +130,8 @@ def design(
     pilot_gain: float = 1.0,
     command_noise: float = math.inf,
     shape_speed: float = SHAPE_SPEED,
+    vehicle_ref: str | None = None,
+    vary: float | None = None,
 ) -> Design:
     """Derive the starting design of ``controller`` for a ``step`` (m, positive down) of ``vehicle``.
 
@@ -172,6 +171,16 @@ def design(
     shape_speed
         The shaped reference's largest speed, a fraction of the terminal speed (rate-aware
         design only).
+    vehicle_ref
+        The vehicle as the scenario's ``vehicle = ...`` names it (default: ``vehicle`` as given,
+        or a :class:`~fuzzysmc.vehicles.Vehicle`'s name). A scenario file reads a relative vehicle
+        path from its own folder: ``fuzzysmc design FILE --out OUT`` gives FILE's path relative
+        to OUT's folder.
+    vary
+        A relative model error (e.g. ``0.1``: ±10 %): the scenario gets a ``[montecarlo]``
+        section whose runs draw the plant's mass ``m + m_a`` and quadratic damping ``d_q`` from
+        the vehicle's values ±``vary`` (the controller keeps the vehicle's), for
+        ``fuzzysmc montecarlo`` and ``fuzzysmc tune``; ``None``: no section.
 
     Raises
     ------
@@ -203,11 +212,16 @@ def design(
     if isinstance(vehicle, Vehicle) and water is not None:
         raise DesignError("water: give the net weight of a Vehicle value instead of a water")
     v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle, water=water)
+    if vary is not None and not (math.isfinite(vary) and 0.0 < vary < 1.0):
+        raise DesignError(f"--vary: must be between 0 and 100 %, got {100.0 * vary:g} %")
     if loop is not None:
-        return _design_for_loop(
+        d = _design_for_loop(
             v, vehicle, step, controller, name, water, loop, band, linear_map, pilot_gain,
             command_noise, shape_speed,
         )  # fmt: skip
+        return _referred(
+            _varied(d, v, vary), vehicle if isinstance(vehicle, str) else v.name, vehicle_ref
+        )
     ref_name = vehicle if isinstance(vehicle, str) else v.name
     down = v.thrust_limits[1]  # N, full thrust down (the step's direction)
     ideal = math.isinf(down)
@@ -276,8 +290,8 @@ def design(
         f"k = {_g(k)}  # N, {GAIN_FACTOR:g} x the bound",
         f"# holding the depth needs u_hold = dead-band edge {edge:.4g} N + |W - B| {abs(nw):.4g} N;"
         f" phi <= 0.01 dz lam K / u_hold = {phi_db:.4g} m/s keeps the offset within 1 % of dz",
-        f"phi = {_g(phi)}  # m/s, min(5 % of lam dz = {w_s:.4g} m/s (>= 0.01), the dead-band "
-        "bound)",
+        f"phi = {_g(phi)}  # m/s, min(5 % of lam dz = 0.05 x {w_s:.4g} m/s = {0.05 * w_s:.4g} m/s "
+        "(>= 0.01), the dead-band bound)",
         'switching = "sat"',
         'error = "z_minus_zd"',
         "",
@@ -294,7 +308,44 @@ def design(
     sc, gc = _checked(text, name)
     thrust_max = sc.actuator.thrust_max
     water_line = f"{v.water}, net weight W - B = {v.net_weight:+.4g} N"
-    return Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+    d = Design(text, sc, w_t, lam_max, lam, k, gc.k_required, phi, thrust_max, water_line)
+    return _referred(_varied(d, v, vary), ref_name, vehicle_ref)
+
+
+def _varied(d: Design, v: Vehicle, vary: float | None) -> Design:
+    """``d`` with the ``[montecarlo]`` section of ``vary`` (see :func:`design`)."""
+    if vary is None:
+        return d
+    pct = f"{100.0 * vary:g} %"
+    text = "\n".join(
+        [
+            d.text.rstrip("\n"),
+            "",
+            f"[montecarlo]  # the model's error: m + m_a and d_q +-{pct} (fuzzysmc design --vary)",
+            "runs = 200",
+            "seed = 7",
+            "",
+            "[montecarlo.vary]  # the plant varies; the controller keeps the vehicle's model",
+            f"mass = {{ low = {_g((1.0 - vary) * v.mass)}, high = {_g((1.0 + vary) * v.mass)}, "
+            f'profile = "constant" }}  # kg, m + m_a = {_g(v.mass)} +-{pct}',
+            f"damping = {{ low = {_g((1.0 - vary) * v.d_q)}, high = {_g((1.0 + vary) * v.d_q)}, "
+            f'profile = "constant" }}  # N s^2/m^2, d_q = {_g(v.d_q)} +-{pct}',
+            'seed = "per_run"',
+            "",
+        ]
+    )
+    sc, _ = _checked(text, d.scenario.name)
+    return dataclasses.replace(d, text=text, scenario=sc)
+
+
+def _referred(d: Design, loaded_as: str, vehicle_ref: str | None) -> Design:
+    """``d`` with its ``vehicle = ...`` line naming ``vehicle_ref`` (checked, the design was
+    parsed with the vehicle as it was loaded, ``loaded_as``)."""
+    if vehicle_ref is None or vehicle_ref == loaded_as:
+        return d
+    old = f'vehicle = "{loaded_as}"'
+    assert old in d.text
+    return dataclasses.replace(d, text=d.text.replace(old, f'vehicle = "{vehicle_ref}"', 1))
 
 
 def _checked(text: str, name: str) -> tuple[Scenario, GainCheck]:
@@ -304,82 +355,6 @@ def _checked(text: str, name: str) -> tuple[Scenario, GainCheck]:
     if gc.messages():  # a design that fails its own check is a bug of this module
         raise AssertionError("; ".join(gc.messages()))
     return sc, gc
-
-
-def _tuner_lines(
-    controller: str, lam_max: float, e_rng: float, ed_rng: float, k: float, e_why: str, ed_why: str
-) -> list[str]:
-    """The fuzzy tuners' tables of ``controller``: ranges ``e_rng`` (m, derived as ``e_why``) and
-    ``ed_rng`` (m/s, ``ed_why``), slope singletons up to ``lam_max``, gains ``K, 1.5 K, 2 K``."""
-    lines: list[str] = []
-    if controller in ("fsmc_slope", "fsmc_all"):
-        sl = [lam_max * f / 0.3 for f in (0.1, 0.15, 0.2, 0.25, 0.3)]
-        lines += [
-            "[controller.slope]  # ranges: e over dz, e_dot over lam dz; singletons: the paper's "
-            "0.1..0.3 scaled to lam_max",
-            f"inputs.e = {{ range = {_g(e_rng)} }}",
-            f"inputs.e_dot = {{ range = {_g(ed_rng)} }}",
-            "singletons = { "
-            + ", ".join(
-                f"{t} = {_g(x)}" for t, x in zip(("VS", "S", "M", "L", "VL"), sl, strict=True)
-            )
-            + " }",
-            "",
-        ]
-    if controller in ("fsmc_intercept", "fsmc_all"):
-        g = 0.25 * ed_rng
-        terms = ("NL", "NM", "NS", "Z", "PS", "PM", "PL")
-        vals = [g * f for f in (-1.0, -2.0 / 3.0, -1.0 / 3.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0)]
-        lines += [
-            "[controller.intercept]  # singletons +-0.25 of the e_dot range (the paper: +-0.5 of "
-            "2 m/s)",
-            f"inputs.e = {{ range = {_g(e_rng)} }}",
-            f"inputs.e_dot = {{ range = {_g(ed_rng)} }}",
-            "singletons = { "
-            + ", ".join(f"{t} = {_g(x)}" for t, x in zip(terms, vals, strict=True))
-            + " }",
-            "",
-        ]
-    if controller in ("fsmc_gain", "fsmc_all"):
-        lines += [
-            "[controller.gain]  # s over lam dz; singletons K, 1.5 K, 2 K: the smallest meets "
-            "Theorem 1",
-            f"inputs.s = {{ range = {_g(ed_rng)} }}",
-            f"singletons = {{ S = {_g(k)}, M = {_g(1.5 * k)}, L = {_g(2.0 * k)} }}",
-            "",
-        ]
-    return lines
-
-
-def _estimator_lines(loop: Loop) -> list[str]:
-    """The estimator's noise densities, when not the defaults."""
-    d = DEFAULT_LOOP
-    if loop.estimator == "kalman" and loop.jerk_psd != d.jerk_psd:
-        return [f"jerk_psd = {_g(loop.jerk_psd)}  # m^2/s^5, the filter's process noise"]
-    if loop.estimator == "model" and (loop.accel_psd, loop.bias_psd) != (d.accel_psd, d.bias_psd):
-        return [
-            f"accel_psd = {_g(loop.accel_psd)}  # m^2/s^3",
-            f"bias_psd = {_g(loop.bias_psd)}  # m^2/s^5",
-        ]
-    return []
-
-
-def _gain_noise_lines(full: Vehicle, v: Vehicle, gain: float, budget: float,
-                      phi_cmd: float) -> list[str]:  # fmt: skip
-    """The comments of the pilot gain and the command-noise limit (none when unused)."""
-    lines = []
-    if gain != 1.0:
-        lines.append(
-            f"# throttle gain {gain:g}: thrust {_g(v.thrust_limits[1])} N down, "
-            f"{_g(-v.thrust_limits[0])} N up of the full {_g(full.thrust_limits[1])} / "
-            f"{_g(-full.thrust_limits[0])} N (every number here is sized for it)"
-        )
-    if math.isfinite(budget):
-        lines.append(
-            f"# command noise: (K/phi)(sigma_w + lam sigma_z) <= {budget:g} N -> phi >= "
-            f"{phi_cmd:.4g} m/s"
-        )
-    return lines
 
 
 def _design_for_loop(

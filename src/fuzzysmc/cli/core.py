@@ -172,8 +172,9 @@ def cmd_list(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def _warnings(sc: Any) -> list[str]:
     import fuzzysmc
+    from fuzzysmc.scenario.sanity import scenario_warnings
 
-    warns = list(fuzzysmc.check_gain(sc).messages())
+    warns = list(fuzzysmc.check_gain(sc).messages()) + scenario_warnings(sc)
     for which in ("slope", "intercept", "gain"):
         spec = getattr(sc.controller, which)
         if spec is not None:
@@ -247,7 +248,8 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"status {m['status']}\n"
     )
     surface = has_sliding_surface(res)
-    for k in ("t_reach", "t_band", "t_settle", "overshoot_pct", "iae", "effort", "u_peak"):
+    shown = ("t_reach", "t_band", "t_settle", "overshoot_pct", "iae", "chattering", "reversals")
+    for k in (*shown, "effort", "u_peak"):
         out.write(f"  {METRIC_LABELS[k]:<24} {metric_text(k, m[k], sliding_surface=surface)}\n")
     out.write(f"wrote {target}\n")
     return EXIT_OK
@@ -258,6 +260,37 @@ def _check_out(target: Path, kind: str, inputs: Sequence[Path] = ()) -> None:
     from fuzzysmc.rundir import check_target
 
     check_target(Path(target), kind=kind, inputs=inputs)
+
+
+def _legend(label: str, manifest: dict[str, Any]) -> str:
+    """A run's legend entry in the comparison figure: its label, controller and ``--set``
+    overrides (``no --set`` when none), so that runs made differently cannot be mistaken."""
+    from fuzzysmc.numtext import NAN_MARK
+    from fuzzysmc.tables import overrides_text
+
+    ov = overrides_text(manifest.get("overrides"))
+    return f"{label}: {manifest.get('controller')}, " + ("no --set" if ov == NAN_MARK else ov)
+
+
+def _compare_title(runs: list[Any]) -> str:
+    """The comparison figure's title: the runs' scenarios, the ``--set`` overrides every run has
+    and whether the runs differ in others (each run's own are in the legend)."""
+    from fuzzysmc.tables import overrides_text
+
+    scenarios = list(dict.fromkeys(str(r.manifest.get("scenario")) for r in runs))
+    sets = [
+        set((dict(r.manifest.get("overrides") or {})).items())
+        if isinstance(r.manifest.get("overrides"), dict)
+        else set()
+        for r in runs
+    ]
+    common = set.intersection(*sets) if sets else set()
+    title = f"{len(runs)} runs of " + ", ".join(scenarios)
+    if common:
+        title += f"; every run with --set {overrides_text(dict(common))}"
+    if any(s != common for s in sets):
+        title += "; other --set overrides in the legend"
+    return title
 
 
 def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -311,8 +344,11 @@ def cmd_compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if not args.no_figures:
             from fuzzysmc import plots
 
+            legends = [_legend(lab, r.manifest) for lab, r in zip(labels, runs, strict=True)]
             files = plots.compare_figures(
-                [(lab, r.result) for lab, r in zip(labels, runs, strict=True)], tmp / "figures"
+                list(zip(legends, (r.result for r in runs), strict=True)),
+                tmp / "figures",
+                title=_compare_title(runs),
             )
             figs = [p.relative_to(tmp).as_posix() for p in files]
         write_json(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
@@ -134,6 +135,14 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="design for the linear thrust map even when the vehicle names a measured curve "
         "(default: its curve at the battery's nominal voltage, flown by the scenario)",
     )
+    p.add_argument(
+        "--vary",
+        type=float,
+        default=None,
+        metavar="PCT",
+        help="add a [montecarlo] section: the plant's m + m_a and d_q +-PCT %% of the vehicle's "
+        "(its fit's uncertainty), the controller's model kept (default: none)",
+    )
     p.add_argument("--out", type=Path, default=None, metavar="FILE", help="scenario TOML to write")
     add_force(p)
     p.set_defaults(func=cmd_design)
@@ -165,6 +174,15 @@ def _loop(args: argparse.Namespace) -> Loop | None:
     )
 
 
+def _vehicle_ref(vehicle: str, target: Path | None) -> str | None:
+    """A vehicle file's path as the scenario written to ``target`` names it: relative to
+    ``target``'s folder, where the scenario loader reads it (None: a shipped name, or stdout)."""
+    p = Path(vehicle)
+    if target is None or not (p.suffix == ".toml" or p.is_file()):
+        return None
+    return Path(os.path.relpath(p.resolve(), target.resolve().parent)).as_posix()
+
+
 def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """``fuzzysmc design``."""
     try:
@@ -179,6 +197,8 @@ def cmd_design(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             pilot_gain=args.pilot_gain,
             command_noise=args.command_noise,
             shape_speed=args.shape_speed,
+            vehicle_ref=_vehicle_ref(args.vehicle, args.out),
+            vary=None if args.vary is None else args.vary / 100.0,
         )
     except (DesignError, LoopError, VehicleError) as exc:
         for line in getattr(exc, "problems", None) or [str(exc)]:

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from fuzzysmc.jsonio import json_text
+from fuzzysmc.metrics import METRIC_UNITS
 from fuzzysmc.montecarlo.plots import pyplot, save_figure
 from fuzzysmc.montecarlo.store import write_atomic
 from fuzzysmc.numtext import number_text
@@ -28,7 +29,7 @@ from fuzzysmc.tune.engine import TuneHistory
 from fuzzysmc.tune.problem import COLUMNS, TuneProblem
 from fuzzysmc.tune.selection import Validation, hypervolume, pareto_front
 
-__all__ = ["front_metrics", "summary_data", "write_outputs"]
+__all__ = ["front_metrics", "objective_label", "summary_data", "write_outputs"]
 
 
 def _text(path: Path, text: str) -> None:
@@ -42,6 +43,39 @@ def front_metrics(history: TuneHistory) -> tuple[Any, Any]:
     means = np.nanmean(history.metrics[:, :, cols], axis=1)
     front = pareto_front(means[:, :2], history.feasible)
     return means, front
+
+
+#: The metrics every summary shows beside the objectives, as means over the runs: the error and
+#: what the thrusters pay for it (a bang-bang controller can win on IAE alone).
+SHOWN = ("iae", "chattering", "reversals")
+_SHOWN_LABELS = {
+    "iae": "IAE (m s)",
+    "chattering": "chattering (N/s)",
+    "reversals": "reversals (1/min)",
+}
+
+
+def _means(metrics: Any) -> dict[str, float]:
+    """Means over the runs (rows) of ``metrics`` (columns :data:`COLUMNS`) of :data:`SHOWN`."""
+    with np.errstate(all="ignore"):
+        return {m: float(np.nanmean(metrics[:, COLUMNS.index(m)])) for m in SHOWN}
+
+
+def objective_label(objective: Any) -> str:
+    """An objective's axis label with its unit: the metric's (``mean(iae) (m s)``) when it is
+    one metric's statistic, else a note that the weighted terms mix units.
+
+    Examples
+    --------
+    >>> from fuzzysmc.scenario.tune import parse_objective
+    >>> objective_label(parse_objective("mean(iae)"))
+    'mean(iae) (m s)'
+    """
+    metrics = {m for _, m in objective.terms}
+    if len(metrics) == 1:
+        (m,) = metrics
+        return f"{objective.text} ({METRIC_UNITS.get(m, '')})".replace(" ()", "")
+    return f"{objective.text} (terms in their own SI units)"
 
 
 def _history_table(problem: TuneProblem, h: TuneHistory) -> Any:
@@ -98,6 +132,7 @@ def summary_data(
                 "objectives": list(h.objectives[0]),
                 "violations": list(h.violations[0]),
                 "feasible": bool(h.feasible[0]),
+                "means": _means(h.metrics[0]),
             },
         },
         "tuned": {
@@ -107,6 +142,7 @@ def summary_data(
                 "objectives": list(h.objectives[chosen]),
                 "violations": list(h.violations[chosen]),
                 "feasible": bool(h.feasible[chosen]),
+                "means": _means(h.metrics[chosen]),
             },
         },
         "seconds": h.seconds,
@@ -126,6 +162,7 @@ def summary_data(
             "objectives": v.objectives,
             "violations": v.violations,
             "feasible": v.feasible,
+            "means": _means(v.metrics),
             "per_run": {c: [float(x) for x in v.metrics[:, i]] for i, c in enumerate(COLUMNS)},
         }
     if len(objs) >= 2 and h.feasible.any():
@@ -155,15 +192,19 @@ def _summary_md(s: dict[str, Any]) -> str:
         f"Objectives: {', '.join(s['objectives'])}. Constraints: "
         f"{', '.join(s['constraints']) or 'none'}.",
         "",
-        "| | set | " + " | ".join(s["objectives"]) + " | constraints hold |",
-        "|---|---|" + "---|" * len(s["objectives"]) + "---|",
+        "| | set | "
+        + " | ".join([*s["objectives"], *(f"mean {_SHOWN_LABELS[m]}" for m in SHOWN)])
+        + " | constraints hold |",
+        "|---|---|" + "---|" * (len(s["objectives"]) + len(SHOWN)) + "---|",
     ]
     for key in ("hand_picked", "tuned"):
         for part in ("training", "validation"):
             if part not in s[key]:
                 continue
             d = s[key][part]
-            vals = " | ".join(_fmt(v) for v in d["objectives"])
+            vals = " | ".join(
+                [*(_fmt(v) for v in d["objectives"]), *(_fmt(d["means"][m]) for m in SHOWN)]
+            )
             lines.append(
                 f"| {key.replace('_', '-')} | {part} | {vals} | "
                 f"{'yes' if d['feasible'] else 'NO'} |"
@@ -187,13 +228,25 @@ def _summary_md(s: dict[str, Any]) -> str:
             f"Pareto front: {len(s['pareto']['evals'])} points, hypervolume "
             f"{_fmt(s['pareto']['hypervolume'])} (reference point {ref}).",
         ]
-    lines += [
-        "",
-        "Files: `tuned.toml` (runs as is), `history.parquet`, `plots/convergence.png`, "
-        "`plots/pareto.png`.",
-        "",
-    ]
+    plots = ", `plots/convergence.png`, `plots/pareto.png`" if s.get("figures", True) else ""
+    lines += ["", f"Files: `tuned.toml` (runs as is), `history.parquet`{plots}.", ""]
     return "\n".join(lines)
+
+
+def _log_if_wide(ax: Any, axis: str, values: Any) -> None:
+    """A log scale on ``axis`` when the finite positive ``values`` span more than a decade (a
+    narrower range on a log axis shows one tick label, or none); linear otherwise."""
+    from matplotlib import ticker
+
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if not (v.size and v.min() > 0.0 and v.max() > 10.0 * v.min()):
+        return
+    (ax.set_yscale if axis == "y" else ax.set_xscale)("log")
+    which = ax.yaxis if axis == "y" else ax.xaxis
+    which.set_major_locator(ticker.LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    which.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    which.set_minor_formatter(ticker.NullFormatter())
 
 
 def _plots(root: Path, problem: TuneProblem, h: TuneHistory, chosen: int) -> None:
@@ -217,11 +270,9 @@ def _plots(root: Path, problem: TuneProblem, h: TuneHistory, chosen: int) -> Non
     hp = "hand-picked" + ("" if feas[0] else " (infeasible)")
     if math.isfinite(first[0]):
         ax.axhline(first[0], color="tab:orange", ls="--", lw=1, label=hp)
-    ax.set_xlabel("evaluation")
-    ax.set_ylabel(problem.objectives[0].text)
-    shown = first[np.isfinite(first)]
-    if shown.size and shown.min() > 0:
-        ax.set_yscale("log")
+    ax.set_xlabel("evaluation (candidate number)")
+    ax.set_ylabel(objective_label(problem.objectives[0]))
+    _log_if_wide(ax, "y", first)
     n_bad = int((~feas).sum())
     ax.set_title(f"{problem.kind} on {problem.study.base.name}: {n_bad} of {len(feas)} infeasible")
     ax.legend(fontsize=8)
@@ -245,8 +296,8 @@ def _plots(root: Path, problem: TuneProblem, h: TuneHistory, chosen: int) -> Non
         ax.plot(means[chosen, j], means[chosen, 0], "*", color="tab:red", ms=12, label="tuned")
         ax.set_xlabel(f"mean {name}")
         ax.set_ylabel("mean IAE (m s)")
-        ax.set_xscale("symlog", linthresh=1.0)
-        ax.set_yscale("log")
+        _log_if_wide(ax, "x", means[:, j])
+        _log_if_wide(ax, "y", means[:, 0])
     axes[0].legend(fontsize=8)
     del front
     fig.suptitle(f"{problem.kind} on {problem.study.base.name} (training runs)")
@@ -278,6 +329,7 @@ def write_outputs(
     s = summary_data(
         problem, h, chosen, validations, method=method, seed=seed, budget=budget, engine=engine
     )
+    s["figures"] = figures
     _text(root / "summary.json", json_text(s))
     _text(root / "summary.md", _summary_md(s))
     if figures:
