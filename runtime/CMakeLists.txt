@@ -31,6 +31,10 @@ endif()
 option(FSMC_BUILD_TESTS "Build the CTest programs" ${FSMC_TESTS_DEFAULT})
 option(FSMC_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FSMC_STRICT_FP "Forbid FMA contraction (-ffp-contract=off) for parity with numpy" ON)
+# Speed of the host library only (fsmc_sim_shared; the embedded fsmc target is untouched): link-time
+# optimisation lets the batch loop inline the controller, plant and metrics steps across files.
+# Neither changes a result bit: IEEE semantics are kept (no -ffast-math, no contraction).
+option(FSMC_LTO "Link-time optimisation of fsmc_sim_shared (when the toolchain supports it)" ON)
 option(FSMC_INSTALL "Generate install and package-config rules" ${FSMC_TOP_LEVEL})
 option(FSMC_BUILD_EXAMPLES "Build the examples (tested when FSMC_BUILD_TESTS)" ${FSMC_TOP_LEVEL})
 
@@ -64,6 +68,29 @@ function(fsmc_configure_target tgt)
     endif()
     if(FSMC_STRICT_FP)
       target_compile_options(${tgt} PRIVATE /fp:precise)
+    endif()
+  endif()
+endfunction()
+
+# The host library's speed flags (docs/benchmarks.md, "(c) Batch throughput"):
+# -fno-semantic-interposition lets a PIC library inline and call its own exported functions
+# directly (nobody interposes them: the library is loaded by path); LTO inlines across files.
+function(fsmc_host_speed tgt)
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    include(CheckCCompilerFlag)
+    check_c_compiler_flag(-fno-semantic-interposition FSMC_HAS_NO_SEMANTIC_INTERPOSITION)
+    if(FSMC_HAS_NO_SEMANTIC_INTERPOSITION)
+      target_compile_options(${tgt} PRIVATE -fno-semantic-interposition)
+    endif()
+  endif()
+  if(FSMC_LTO AND NOT FSMC_SANITIZE)
+    include(CheckIPOSupported)
+    check_ipo_supported(RESULT fsmc_ipo_ok OUTPUT fsmc_ipo_msg LANGUAGES C)
+    if(fsmc_ipo_ok)
+      set_property(TARGET ${tgt} PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
+      if(FSMC_STRICT_FP AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+        target_link_options(${tgt} PRIVATE -ffp-contract=off) # code is generated at link time
+      endif()
     endif()
   endif()
 endfunction()
@@ -107,6 +134,7 @@ if(FSMC_BUILD_SHARED_SIM)
     POSITION_INDEPENDENT_CODE ON
     WINDOWS_EXPORT_ALL_SYMBOLS ON)
   add_library(fsmc::fsmc_sim_shared ALIAS fsmc_sim_shared)
+  fsmc_host_speed(fsmc_sim_shared)
   # fsmc_sim.cdef next to the library: its declarations for the Python binding (cffi, ABI mode)
   add_custom_command(TARGET fsmc_sim_shared POST_BUILD
     COMMAND ${CMAKE_COMMAND} "-DCC=${CMAKE_C_COMPILER}" "-DCC_ID=${CMAKE_C_COMPILER_ID}"

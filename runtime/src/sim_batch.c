@@ -313,6 +313,8 @@ static void fsmc_sim_integrate_(fsmc_sim_state_ *st, const fsmc_sim_cfg_t *cfg,
     const int64_t sub = cfg->substeps;
     const int64_t j0 = k * sub;
     const fsmc_real_t *noise = (run->n_noise > 0) ? run->noise : 0;
+    const int64_t hold = run->hold_steps;
+    int64_t q = j0 / hold, rem = j0 % hold; /* (j0 + i) = q hold + rem: no division per sub-step */
     int64_t i;
     st->surfaced = FSMC_R(0.0);
     for (i = 0; i < sub; ++i) {
@@ -321,8 +323,11 @@ static void fsmc_sim_integrate_(fsmc_sim_state_ *st, const fsmc_sim_cfg_t *cfg,
         if (i == 0) {
             hi = p->held0;
         } else {
-            fsmc_sim_held_(run, j0 + i, t, st->x[0],
-                           noise ? noise[(j0 + i) / run->hold_steps] : FSMC_R(0.0), &hi);
+            if (++rem == hold) {
+                rem = 0;
+                ++q;
+            }
+            fsmc_sim_held_(run, j0 + i, t, st->x[0], noise ? noise[q] : FSMC_R(0.0), &hi);
         }
         fsmc_plant_rk4_ex(&run->plant, &run->dist, run->actuator.tau, t, h, p->u_t, &hi, st->x);
         if (run->plant.surface && st->x[0] < FSMC_R(0.0)) { /* the surface: z >= 0 */
@@ -367,16 +372,23 @@ static void fsmc_sim_one_(const fsmc_sim_ctrl_ *tmpl, fsmc_real_t phi,
     int64_t n_valid = cfg->n_steps;
     int64_t k;
     int32_t diverged = 0;
+    int logs = 0; /* any trace requested */
+    int sig;
 
     fsmc_sim_start_(&st, tmpl, phi, cfg, run, r, n_out, out);
+    for (sig = 0; sig < FSMC_SIM_N_SIGNALS; ++sig) {
+        logs = logs || (st.row[sig] != 0);
+    }
     for (k = 0; k < cfg->n_steps; ++k) {
         fsmc_sim_period_ p;
         fsmc_sim_control_(&st, cfg, run, k, &p);
-        if (st.keep == 0) { /* 5. log sample k */
-            fsmc_sim_log_(&st, run, &p);
-            st.keep = cfg->decimate;
+        if (logs) { /* 5. log sample k (nothing to write without a requested trace) */
+            if (st.keep == 0) {
+                fsmc_sim_log_(&st, run, &p);
+                st.keep = cfg->decimate;
+            }
+            --st.keep;
         }
-        --st.keep;
         if (out->metrics != 0) {
             fsmc_metrics_push(&st.acc, st.x[0], p.z_d, st.x[1], p.u_s, p.u_a, p.c.s,
                               p.c.s_nom);
