@@ -47,6 +47,7 @@ from fuzzysmc.vehicles import load_vehicle
 BASE = "suite_paper_case1"
 VEHICLES = ("paper", "remus100", "bluerov2_heavy")
 TARGET = dict(kinds=6, vehicles=3, budget=1000, samples=16, minutes=15.0)
+REPLICATES = 10  # tune-suite --replicates 10: the verdict run, REPLICATES times one replicate
 VALIDATION = 64  # tune-suite's default held-out runs, for the tuned and the hand-picked candidate
 
 
@@ -209,7 +210,8 @@ def measure(
 
     def add(name: str, secs: float, note: str = "") -> None:
         met = "met" if secs <= limit else "not met"
-        target.add(name, secs / 60, "min", f"{met}{'; ' + note if note else ''}")
+        verdict = f"verdict ({REPLICATES} replicates): {REPLICATES * secs / 3600:.2g} h"
+        target.add(name, secs / 60, "min", f"{met}; {verdict}{'; ' + note if note else ''}")
 
     for path in [p for p in paths if p.startswith("run_tune")] + ["baseline evaluator"]:
         secs = scale * sum(per_cell / c.rates[path] for c in cells)
@@ -243,7 +245,10 @@ def measure(
         "load': wall-clock rates on this shared machine now; 'free cores': the CPU time this "
         "process spent, spread over the cores (what an idle machine would take, imbalance "
         "aside). Early CMA-ES generations hold more diverging (cheaper) candidates than late "
-        "ones, so a real run may be slower. Target: < 15 min."
+        "ones, so a real run may be slower. Target: < 15 min for one replicate. The verdict "
+        f"({REPLICATES} replicates) is {REPLICATES} times one replicate; with mismatch its runs "
+        "cost the lag factor of part (c) more. On a Dask cluster (--scheduler) it divides by the "
+        "workers as the 1 -> 2 local workers rows do."
     )
     where = Table(
         "(f) Tuning: where the time goes (CPU ms per candidate, serial evaluation profiled, "

@@ -5,9 +5,11 @@
     python benchmarks/run.py --update   # full run, and rewrite the tracked benchmarks/results.md
     python benchmarks/run.py --only a,d --out /tmp/bench.md
     python benchmarks/run.py --out benchmarks/results.md   # update the report kept in the sources
+    python benchmarks/run.py --only c --baseline main      # (c) before (main's runtime) and after
 
 Parts (docs/benchmarks.md): (a) FIS evaluation, (b) one 10^5-step closed loop, (c) batch
-throughput, (d) embedded cost of a controller step, (e) the compiled plan (fixed cost per
+throughput, before and after against a baseline runtime built from git (``--baseline``), and the
+tune-suite projected from it, (d) embedded cost of a controller step, (e) the compiled plan (fixed cost per
 ``simulate`` call, the paper's 60 s run against a hand-written C loop), (f) tuning throughput
 and the projected ``tune-suite`` time (``bench_tune.py --full`` measures it), and the wall time
 of ``fuzzysmc reproduce`` (full run only). Optional baselines (scikit-fuzzy, simpful, pyfuzzylite,
@@ -29,6 +31,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from _baseline import BASELINE_REV
 from _common import CC, ROOT, Table, fmt
 
 import fuzzysmc
@@ -137,7 +140,7 @@ def _targets(tables: dict[str, Table], repro: tuple[float, str]) -> Table:
         rows.append(("60 s FSMC run / hand-written C loop <= 1.2", r, "x", r <= 1.2))
     if "c" in tables:
         v = tables["c"].value("FSMC, N = 10,000, 2 threads, substeps = 1")
-        rows.append(("batch >= 2e7 plant+controller steps/s (2 cores)", v, "steps/s", v >= 2e7))
+        rows.append(("batch >= 3e7 plant+controller steps/s (2 threads)", v, "steps/s", v >= 3e7))
     if "a" in tables:
         a = tables["a"]
         v = max(a.value("fuzzysmc C batch, 1 thread"), a.value("fuzzysmc C batch, 2 threads"))
@@ -194,7 +197,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--update", action="store_true", help="write the tracked benchmarks/results.md instead"
     )
+    ap.add_argument(
+        "--baseline",
+        default=None,
+        help="the runtime of the 'before' rows of (c): a git revision (default "
+        f"{BASELINE_REV}, built once under results/.baseline/), a libfsmc_sim_shared path, "
+        "or none",
+    )
     args = ap.parse_args(argv)
+    if args.baseline is not None:
+        os.environ["FUZZYSMC_BENCH_BASELINE"] = args.baseline
     if args.out is None:
         args.out = ROOT / "benchmarks" / "results.md" if args.update else default_out(args.quick)
     if not cbackend.available():

@@ -24,3 +24,7 @@ def test_quick_benchmarks_run_every_part(tmp_path: Path) -> None:
         assert f"### {part}" in report, part
         # a part that raised is reported as "### (x) failed"; optional peers may be absent
         assert f"### {part} failed" not in report, report[report.find(f"### {part}") :][:600]
+    # (c) before and after: the baseline runtime (built from git) gives the same metrics
+    if "Not measured:" not in report[report.find("before and after") :][:2000]:
+        assert "metrics bit-identical: yes" in report
+        assert "metrics bit-identical: NO" not in report
