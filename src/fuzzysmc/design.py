@@ -397,7 +397,7 @@ def _design_for_loop(
         return k_req, k, k_max, phi_delay, max(phi_delay, phi_noise, 0.01)
 
     edge = v.thruster.deadband * max(down, up)  # N, the wider dead-band edge
-    edge_why = "the dead-band edge"
+    edge_why = "the linear map's dead-band edge"
     act_lines: list[str] = []
     if v.curve != "linear" and not linear_map and pilot_gain == 1.0:  # the curve at the battery
         down = curve_thrusters(v)[0]  # N, full thrust down (the blend does not change it)
