@@ -31,6 +31,7 @@ from fuzzysmc.cli import (
     export_c,
     fis,
     mavlink,
+    mavlink_sim,
     montecarlo,
     new,
     suite,
@@ -59,7 +60,8 @@ COMMANDS: tuple[ModuleType, ...] = (
     suite,  # suite
     vehicles,  # identify, excite
     new,  # new
-    mavlink,  # mavlink, mavlink-sim
+    mavlink,  # mavlink
+    mavlink_sim,  # mavlink-sim
     ardusub,  # mavlink-outer, mavlink-excite
     tune,  # tune, tune-suite
     design,  # design
