@@ -40,6 +40,37 @@ def _rank(rows: list[dict[str, Any]]) -> None:
         prev = eligible[i - 1] if i else None
         same = prev is not None and prev["metrics"]["iae"]["mean"] == r["metrics"]["iae"]["mean"]
         r["rank"] = prev["rank"] if same and prev is not None else i + 1
+    _fronts(eligible)
+    for r in rows:
+        r.setdefault("front", None)
+
+
+#: The two objectives of the front: the tracking error and what it costs the thrusters.
+FRONT_METRICS = ("iae", "chattering")
+
+
+def _fronts(eligible: list[dict[str, Any]]) -> None:
+    """Pareto fronts on mean IAE and mean chattering (both lower is better): front 1 is every
+    ranked controller that no other beats on both (no worse on each, better on one); front 2 is
+    front 1's once it is removed, and so on. A controller with a failure has no front."""
+    left = [r for r in eligible if all(r["metrics"][m]["mean"] is not None for m in FRONT_METRICS)]
+    for r in eligible:
+        r["front"] = None
+    front = 0
+    while left:
+        front += 1
+        vals = [tuple(float(r["metrics"][m]["mean"]) for m in FRONT_METRICS) for r in left]
+        layer = [
+            i
+            for i, a in enumerate(vals)
+            if not any(
+                all(b[j] <= a[j] for j in range(2)) and any(b[j] < a[j] for j in range(2))
+                for b in vals
+            )
+        ]
+        for i in layer:
+            left[i]["front"] = front
+        left = [r for i, r in enumerate(left) if i not in layer]
 
 
 def build_leaderboard(out_dir: str | os.PathLike[str], scenarios: Sequence[str]) -> dict[str, Any]:
@@ -133,6 +164,11 @@ def build_leaderboard(out_dir: str | os.PathLike[str], scenarios: Sequence[str])
         "rank": (
             "1 = lowest mean IAE among the controllers of the scenario with no failed run "
             "(diverged, never reached, or saturated); a controller with a failure is not ranked"
+        ),
+        "front": (
+            "Pareto front on mean IAE and mean chattering among the ranked controllers: 1 = no "
+            "other controller has both a lower-or-equal IAE and a lower-or-equal chattering (one "
+            "of them lower); 2 = the same once front 1 is removed, and so on"
         ),
         "rows": entries,
     }

@@ -51,6 +51,11 @@ def _rows_of(board: Mapping[str, Any], key: str) -> list[dict[str, Any]]:
     return [r for r in board["rows"] if r["scenario"] == key]
 
 
+def _front_mark(front: int | None) -> str:
+    """``◆`` on the first Pareto front of IAE and chattering, ``◇n`` on the n-th, else nothing."""
+    return "" if front is None else " ◆" if front == 1 else f" ◇{front}"
+
+
 def overview_markdown(board: Mapping[str, Any]) -> str:
     """Two compact tables, controllers × scenarios: mean IAE with its rank, and chattering /
     thrust reversals / effort (what the error costs the thrusters); the README's leaderboard."""
@@ -63,7 +68,8 @@ def overview_markdown(board: Mapping[str, Any]) -> str:
     sep = "|---|" + "---|" * len(keys)
     lines = [
         "Mean IAE (m s) over the runs, **(rank)** on IAE among the controllers without a failed "
-        "run; ✗ n = n failed runs (unranked).",
+        "run, ◆ on the Pareto front of IAE and chattering (no other controller has both less "
+        "error and less chattering; ◇n: the n-th front); ✗ n = n failed runs (unranked).",
         "",
         head,
         sep,
@@ -78,7 +84,7 @@ def overview_markdown(board: Mapping[str, Any]) -> str:
 
     def iae_rank(r: Mapping[str, Any]) -> str:
         tag = f"**({r['rank']})**" if r["rank"] is not None else f"✗ {r['failures']}"
-        return f"{fmt(r['metrics']['iae']['mean'])} {tag}"
+        return f"{fmt(r['metrics']['iae']['mean'])} {tag}{_front_mark(r.get('front'))}"
 
     def chatter_effort(r: Mapping[str, Any]) -> str:
         m = r["metrics"]
@@ -117,6 +123,8 @@ def leaderboard_markdown(board: Mapping[str, Any]) -> str:
         f"the same runs. Cells: mean over the runs that did not diverge, [{conf} BCa bootstrap "
         "interval of the mean]. Rank: "
         + board["rank"]
+        + ". Front: "
+        + board.get("front", "not computed")
         + ". IAE vs SMC: mean paired IAE difference against the baseline, in % of its mean IAE, "
         f"with its {conf} paired bootstrap interval.",
         "",
@@ -138,10 +146,10 @@ def leaderboard_markdown(board: Mapping[str, Any]) -> str:
             f"Runs of {info['t_final']:g} s, backend {info['backend']}; "
             f"details in [{info['study_dir']}/summary.md]({info['study_dir']}/summary.md).",
             "",
-            "| rank | controller | failures | "
+            "| rank | front | controller | failures | "
             + " | ".join(f"{m} ({u})" for m, u in board["metrics"].items())
             + " | IAE vs SMC (%) |",
-            "|---|---|---|" + "---|" * len(board["metrics"]) + "---|",
+            "|---|---|---|---|" + "---|" * len(board["metrics"]) + "---|",
         ]
         rows = sorted(
             _rows_of(board, key),
@@ -157,7 +165,8 @@ def leaderboard_markdown(board: Mapping[str, Any]) -> str:
                 else "baseline"
             )
             lines.append(
-                f"| {r['rank'] if r['rank'] is not None else '–'} | {r['controller']} | "
+                f"| {r['rank'] if r['rank'] is not None else '–'} | "
+                f"{r.get('front') if r.get('front') is not None else '–'} | {r['controller']} | "
                 f"{_failures(r)} | "
                 + " | ".join(_cell(r["metrics"][m]) for m in board["metrics"])
                 + f" | {vs_txt} |"
@@ -172,6 +181,7 @@ CSV_FIELDS: tuple[str, ...] = (
     "vehicle",
     "controller",
     "rank",
+    "front",
     "runs",
     "failures",
     "failure_rate",
@@ -201,6 +211,7 @@ def leaderboard_csv(board: Mapping[str, Any]) -> str:
             r["vehicle"],
             r["controller"],
             r["rank"],
+            r.get("front"),
             r["runs"],
             r["failures"],
             r["failure_rate"],
