@@ -423,6 +423,8 @@ def _fly_bridge(a: argparse.Namespace, s: Any, design: Path, port: int, name: st
         "--telemetry", f"{a.pressure_rate:g}", "--clock", "autopilot", "--speed", f"{a.speedup:g}",
         "--thrust-map", "curve", "--curve-blend", "0", f"--rest={a.rest}",
         "--log", str(log), "--json", str(js), "--force",
+        *(["--estimator", "imu", "--imu-rate", f"{a.imu_rate:g}", *a.imu_args.split()]
+          if a.fly_imu else []),
     ]  # fmt: skip
     (out / f"{name}_bridge.cmd").write_text(" ".join(cmd[1:]) + "\n")
     rows = FlightLog()
@@ -644,6 +646,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--estimator", default="model", choices=("model", "kalman", "difference"),
                    help="fuzzysmc design --estimator: the heave-rate estimator designed for and "
                    "flown (default: model)")  # fmt: skip
+    p.add_argument("--fly-imu", action="store_true",
+                   help="fly with fuzzysmc mavlink --estimator imu (the IMU + pressure filter)")  # fmt: skip
+    p.add_argument("--imu-rate", type=float, default=50.0,
+                   help="with --fly-imu: the IMU stream's rate (Hz; default 50)")  # fmt: skip
+    p.add_argument("--imu-args", default="",
+                   help="with --fly-imu: more fuzzysmc mavlink --imu-* options, one string")  # fmt: skip
     p.add_argument("--smooth", type=float, default=1.0,
                    help="judge the depth's centred moving average over this window (s; SITL's "
                    "pressure depth has about 8 cm of noise; 0: raw)")  # fmt: skip

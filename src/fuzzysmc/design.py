@@ -538,7 +538,7 @@ def _design_for_loop(
             f"as {delay_steps(loop.delay, dt)} control periods",
             "",
             "[estimator]",
-            f'kind = "{est}"',
+            f'kind = "{est}"' if est != "imu" else 'kind = "model"  # flown: --estimator imu',
             *_estimator_lines(loop),
             "",
         ]

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from fuzzysmc.design_rate import Loop
+from fuzzysmc.design_rate import IMU_ACCEL_PSD, IMU_BIAS_PSD, Loop
 from fuzzysmc.vehicles import Vehicle
 
 __all__ = ["DEFAULT_LOOP", "estimator_lines", "gain_noise_lines", "num", "tuner_lines"]
@@ -69,6 +69,11 @@ def tuner_lines(
 def estimator_lines(loop: Loop) -> list[str]:
     """The estimator's noise densities, when not the defaults."""
     d = DEFAULT_LOOP
+    if loop.estimator == "imu":  # simulated by the model filter at the IMU's noise densities
+        return [
+            f"accel_psd = {num(IMU_ACCEL_PSD)}  # m^2/s^3, the IMU's (fuzzysmc mavlink --estimator imu)",
+            f"bias_psd = {num(IMU_BIAS_PSD)}  # m^2/s^5, the IMU bias's random walk",
+        ]
     if loop.estimator == "kalman" and loop.jerk_psd != d.jerk_psd:
         return [f"jerk_psd = {num(loop.jerk_psd)}  # m^2/s^5, the filter's process noise"]
     if loop.estimator == "model" and (loop.accel_psd, loop.bias_psd) != (d.accel_psd, d.bias_psd):

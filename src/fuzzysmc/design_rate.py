@@ -15,7 +15,10 @@ from these (``fuzzysmc.design``; docs/vehicles.md, "Designing for the rate it fl
   have), ``model`` the same for the model-driven filter at a constant depth (the commanded
   thrust is known to it: only its acceleration and bias noise remain, ``bias_psd Q_CA +
   accel_psd Q_w``) (:func:`estimator_noise`), and likewise the depth estimate's ``σ_z``
-  (:func:`depth_noise`).
+  (:func:`depth_noise`); ``imu`` the pressure + IMU filter ``fuzzysmc mavlink --estimator imu``
+  flies (:mod:`fuzzysmc.mavlink.imu`): the same three-state filter, its acceleration the IMU's
+  measured one, so its noise densities are the IMU's (``IMU_ACCEL_PSD``, ``IMU_BIAS_PSD``) and
+  the rate is read at the IMU's rate (``τ``'s reading term ``T_imu/2``, ``IMU_RATE``).
 """
 
 from __future__ import annotations
@@ -28,10 +31,17 @@ import numpy as np
 from fuzzysmc.estimators import ca_process_noise
 from fuzzysmc.plants.sensors import MAX_DELAY_STEPS
 
-__all__ = ["DESIGN_ESTIMATORS", "Loop", "LoopError", "depth_noise", "estimator_noise"]
+__all__ = ["DESIGN_ESTIMATORS", "IMU_ACCEL_PSD", "IMU_BIAS_PSD", "IMU_RATE", "Loop", "LoopError",
+           "depth_noise", "estimator_noise"]  # fmt: skip
 
 #: The estimators the design can size a layer for.
-DESIGN_ESTIMATORS = ("none", "difference", "kalman", "model")
+DESIGN_ESTIMATORS = ("none", "difference", "kalman", "model", "imu")
+IMU_RATE = 50.0
+"""Hz: the IMU stream ``fuzzysmc mavlink --estimator imu`` requests by default."""
+IMU_ACCEL_PSD = 0.02**2 / IMU_RATE
+"""m²/s³: 0.02 m/s² of noise per IMU sample at :data:`IMU_RATE` (``--imu-accel-noise``)."""
+IMU_BIAS_PSD = 0.0002**2
+"""m²/s⁵: the accelerometer bias's random walk, 2e-4 m/s² per √s (``--imu-bias-walk``)."""
 
 
 class LoopError(ValueError):
@@ -98,6 +108,7 @@ class Loop:
     def effective_delay(self) -> float:
         """``τ = T_c/2 + T_s/2 + delay`` (s); with the true state (``none``) only ``T_c/2 + delay``."""
         read = 0.0 if self.estimator == "none" else 0.5 * self.sensor_period
+        read = 0.5 / IMU_RATE if self.estimator == "imu" else read
         return 0.5 * self.period + read + self.delay
 
 
@@ -134,12 +145,14 @@ def _noise(loop: Loop) -> tuple[float, float]:
     ts = loop.sensor_period
     if loop.estimator == "difference":
         return math.sqrt(r), math.sqrt(2.0 * r) / ts
-    model = loop.estimator == "model"
-    q00, q01, q02, q11, q12, q22 = ca_process_noise(ts, loop.bias_psd if model else loop.jerk_psd)
+    model = loop.estimator in ("model", "imu")
+    imu = loop.estimator == "imu"
+    accel_psd, bias_psd = (IMU_ACCEL_PSD, IMU_BIAS_PSD) if imu else (loop.accel_psd, loop.bias_psd)
+    q00, q01, q02, q11, q12, q22 = ca_process_noise(ts, bias_psd if model else loop.jerk_psd)
     f = np.array([[1.0, ts, 0.5 * ts * ts], [0.0, 1.0, ts], [0.0, 0.0, 1.0]])
     q = np.array([[q00, q01, q02], [q01, q11, q12], [q02, q12, q22]])
     if model:  # (z, w, b): the bias b is the random walk, the acceleration noise drives w
-        q += loop.accel_psd * np.array([[ts**3 / 3, ts**2 / 2, 0.0], [ts**2 / 2, ts, 0.0],
+        q += accel_psd * np.array([[ts**3 / 3, ts**2 / 2, 0.0], [ts**2 / 2, ts, 0.0],
                                         [0.0, 0.0, 0.0]])  # fmt: skip
     p = np.diag([r, 1.0, 1.0])
     post = p

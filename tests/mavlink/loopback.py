@@ -110,6 +110,7 @@ def lockstep(
     stop: Stop | None = None,
     clients: Sequence[Callable[[LockStep, Any], Loop[Any]]] = (),
     silent: bool = False,
+    estimator: Any = None,
 ) -> Run:
     """Fly ``scenario`` (its control period the bridge's) against the simulator, in lock-step.
 
@@ -117,6 +118,7 @@ def lockstep(
     noise), the simulator running 15 s beyond the bridge's duration, its preflight and its EKF
     delay. ``clients``: further participants,
     each given the clock and its own link end to the simulator (``silent``: no bridge at all).
+    ``estimator``: the bridge's (default: the scenario's :class:`RateEstimator`).
     """
     bo = bridge or ideal_bridge()
     so = sim or ideal_sim()
@@ -131,7 +133,8 @@ def lockstep(
     loops: list[Loop[Any]] = [sim_loop(VEHICLE, so, io.StringIO(), clock, StopFlag(), sim_end)]
     names = ["sim"]
     if not silent:
-        stepper, estimator = CStepper.from_scenario(scenario, dt), RateEstimator(scenario, dt)
+        stepper = CStepper.from_scenario(scenario, dt)
+        estimator = estimator if estimator is not None else RateEstimator(scenario, dt)
         loops.append(
             bridge_loop(
                 bo,

@@ -24,6 +24,8 @@ __all__ = ["cmd_mavlink", "register", "vehicle_named"]
 
 _STEPPER_TEXT = {"c": "C runtime", "python": "Python reference"}
 
+IMU_CHOICES = ("SCALED_IMU2", "SCALED_IMU", "RAW_IMU", "HIGHRES_IMU")  # fuzzysmc.mavlink.imu's
+
 
 def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
     """Add ``mavlink`` to the ``fuzzysmc`` subparsers."""
@@ -233,6 +235,30 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         help="the controller and the heave-rate estimator: c, the C runtime through the binding, "
         "as simulated (default); python, the Python references",
     )
+    p.add_argument(
+        "--estimator",
+        choices=("scenario", "imu"),
+        default="scenario",
+        help="depth and heave-rate estimator: the scenario's [estimator] on the depth samples "
+        "(default), or imu, a Kalman filter fusing the IMU's vertical acceleration with the "
+        "pressure depth (docs/mavlink.md, 'The IMU filter')",
+    )
+    p.add_argument(
+        "--imu-message",
+        choices=IMU_CHOICES,
+        default="SCALED_IMU2",
+        help="with --estimator imu: the IMU message read (default: SCALED_IMU2)",
+    )
+    p.add_argument("--imu-rate", type=float, default=50.0, metavar="HZ",
+                   help="with --estimator imu: the IMU and ATTITUDE streams' rate (default: 50)")  # fmt: skip
+    p.add_argument("--imu-depth-noise", type=float, default=0.12, metavar="M",
+                   help="with --estimator imu: the pressure depth's noise std (default: 0.12)")  # fmt: skip
+    p.add_argument("--imu-accel-noise", type=float, default=0.02, metavar="M/S2",
+                   help="with --estimator imu: one acceleration sample's noise std "
+                   "(default: 0.02)")  # fmt: skip
+    p.add_argument("--imu-bias-walk", type=float, default=0.0002, metavar="M/S2/SQRT(S)",
+                   help="with --estimator imu: the accelerometer bias's random walk "
+                   "(default: 0.0002)")  # fmt: skip
     add_set(p, "override a scenario key (repeatable)")
     p.set_defaults(func=cmd_mavlink)
 
@@ -312,11 +338,19 @@ def _check_thruster(scenario: Any, vehicle: Any, err: TextIO) -> None:
         )
 
 
-def _estimator(which: str, scenario: Any, dt: float) -> Any:
-    """The heave-rate estimator of ``--stepper``: the C runtime's or the Python reference."""
+def _estimator(which: str, scenario: Any, dt: float, args: Any = None) -> Any:
+    """The heave-rate estimator of ``--stepper`` (the C runtime's or the Python reference), or
+    the IMU filter of ``--estimator imu``."""
     from fuzzysmc.mavlink import RateEstimator
+    from fuzzysmc.mavlink.imu import ImuEstimator
     from fuzzysmc.native import CBackendUnavailable
 
+    if args is not None and getattr(args, "estimator", "scenario") == "imu":
+        try:
+            return ImuEstimator(args.imu_depth_noise, args.imu_accel_noise, args.imu_bias_walk,
+                                message=args.imu_message, rate=args.imu_rate)  # fmt: skip
+        except ValueError as exc:
+            raise CommandError(f"--estimator imu: {exc}") from None
     try:
         return RateEstimator(scenario, dt, backend="python" if which == "python" else "c")
     except CBackendUnavailable as exc:  # the stepper was built: not expected, but say so
@@ -404,7 +438,7 @@ def cmd_mavlink(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         res = run_bridge(
             opts,
             stepper,
-            _estimator(args.stepper, sc, dt),
+            _estimator(args.stepper, sc, dt, args),
             vehicle,
             sc.reference,
             err,

@@ -82,6 +82,10 @@ def register(sub: Any, parents: Sequence[argparse.ArgumentParser] = ()) -> None:
         metavar="M/S",
         help="vz noise standard deviation (default: 0.02 m/s)",
     )
+    p.add_argument("--imu-noise", type=float, default=0.02, metavar="M/S2",
+                   help="IMU vertical acceleration noise std (default: 0.02 m/s2)")  # fmt: skip
+    p.add_argument("--imu-bias", type=float, default=0.05, metavar="M/S2",
+                   help="IMU vertical acceleration bias (default: 0.05 m/s2)")  # fmt: skip
     p.add_argument(
         "--ekf-delay",
         type=float,
@@ -161,6 +165,8 @@ def cmd_mavlink_sim(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             origin_alt=args.origin_alt,
             vz_lag=args.vz_lag,
             vz_noise=args.vz_noise,
+            imu_noise=args.imu_noise,
+            imu_bias=args.imu_bias,
             autopilot=AutopilotOptions(ekf_delay=args.ekf_delay, params=params),
             duration=args.duration,
             z0=args.z0,

@@ -51,7 +51,8 @@ SUPPORTED_MODES = frozenset({"MANUAL", "STABILIZE"})
 """The modes the bridge commands in: ``MANUAL_CONTROL.z`` goes to the vertical thrusters as
 throttle (``docs/mavlink.md``, "Modes"); in any other mode the bridge sends neutral."""
 MESSAGE_IDS = {"GLOBAL_POSITION_INT": 33, "VFR_HUD": 74, "SCALED_PRESSURE2": 137,
-               "NAMED_VALUE_FLOAT": 251, "SYS_STATUS": 1}  # fmt: skip
+               "NAMED_VALUE_FLOAT": 251, "SYS_STATUS": 1, "ATTITUDE": 30, "SCALED_IMU": 26,
+               "RAW_IMU": 27, "HIGHRES_IMU": 105, "SCALED_IMU2": 116}  # fmt: skip
 """MAVLink message ids of the streams the bridge asks for."""
 GAIN_PARAMS = ("JS_GAIN_DEFAULT", "JS_THR_GAIN")
 """The parameters of the throttle's gain: the pilot gain at boot and the throttle's own factor."""

@@ -4,12 +4,13 @@ The contract is ``docs/mavlink.md`` ("The contract"); in short: our ``HEARTBEAT`
 start, wait for the vehicle's (``MAV_TYPE_SUBMARINE``), then the preflight
 (:mod:`~fuzzysmc.mavlink.preflight`: streams requested and measured, mode and arming confirmed, the
 pilot gain read, the depth source chosen and zeroed), depth from :mod:`~fuzzysmc.mavlink.depth`,
-heave rate from ``vz`` or the scenario's estimator, physically impossible samples rejected
-(:mod:`~fuzzysmc.mavlink.plausible`), ``MANUAL_CONTROL`` at the command rate with ``z`` from
-:func:`~fuzzysmc.mavlink.mapping.thrust_to_z` through the vehicle's gain, only while it is armed in
-a supported mode (neutral otherwise, the controller reset), and the failsafes below, each logged
-with its time. Exit codes: :data:`EXIT_DONE`, :data:`EXIT_REFUSED`, :data:`EXIT_FAILSAFE`, 130
-(SIGINT), 143 (SIGTERM).
+heave rate from ``vz``, the scenario's estimator or the IMU filter (:mod:`~fuzzysmc.mavlink.imu`),
+physically impossible samples rejected (:mod:`~fuzzysmc.mavlink.plausible`), ``MANUAL_CONTROL`` at
+the command rate with ``z`` from :func:`~fuzzysmc.mavlink.mapping.thrust_to_z` through the
+vehicle's gain, only while it is armed in a supported mode (neutral otherwise, the controller
+reset), and the failsafes below, each logged with its time (one clock, from the bridge's start).
+Exit codes: :data:`EXIT_DONE`, :data:`EXIT_REFUSED`, :data:`EXIT_FAILSAFE`, 130 (SIGINT), 143
+(SIGTERM).
 
 The loop reads time only from a clock and yields its waits (:mod:`~fuzzysmc.mavlink.clock`):
 :func:`run_bridge` runs it on the wall clock, :func:`bridge_loop` hands it to a
@@ -30,6 +31,7 @@ from typing import Any, Literal, TextIO
 from fuzzysmc.mavlink.ardusub import SUPPORTED_MODES, VehicleState, mode_name
 from fuzzysmc.mavlink.clock import AutopilotClock, Clock, Loop, TimeSource, Wait, WallClock, drive
 from fuzzysmc.mavlink.depth import DepthReader, DepthSource
+from fuzzysmc.mavlink.imu import ImuEstimator
 from fuzzysmc.mavlink.link import (
     MAV_TYPE_ONBOARD_CONTROLLER,
     MAV_TYPE_SUBMARINE,
@@ -47,18 +49,8 @@ from fuzzysmc.plants.actuator import CURVE_BLEND
 from fuzzysmc.reference import Reference
 from fuzzysmc.vehicles import Vehicle
 
-__all__ = [
-    "DEPTH_TIMEOUT",
-    "EXIT_DONE",
-    "EXIT_FAILSAFE",
-    "EXIT_REFUSED",
-    "HEARTBEAT_TIMEOUT",
-    "NEUTRAL_REPEATS",
-    "BridgeOptions",
-    "BridgeOutcome",
-    "bridge_loop",
-    "run_bridge",
-]
+__all__ = ["DEPTH_TIMEOUT", "EXIT_DONE", "EXIT_FAILSAFE", "EXIT_REFUSED", "HEARTBEAT_TIMEOUT",
+           "NEUTRAL_REPEATS", "BridgeOptions", "BridgeOutcome", "bridge_loop", "run_bridge"]  # fmt: skip
 
 DEPTH_TIMEOUT = 0.5
 """No depth sample for longer than this (s) → neutral until depth returns; a tick later than this
@@ -200,7 +192,7 @@ class _Bridge:
         self,
         opts: BridgeOptions,
         stepper: ControllerStepper,
-        estimator: RateEstimator,
+        estimator: RateEstimator | ImuEstimator,
         vehicle: Vehicle,
         reference: Reference,
         err: TextIO,
@@ -234,13 +226,13 @@ class _Bridge:
         self.vz = math.nan
         self.depth_time = -math.inf
         self.fresh = False
-        self.t0 = 0.0
+        self.t0 = self.t_start = clock.now()  # s: control's time zero; the bridge's start
         self.next_hb = 0.0
         self.stop: tuple[int, str] | None = None
 
     # -- messages ------------------------------------------------------------------------------
     def event(self, text: str, t: float | None = None) -> None:
-        t = self.clock.now() - self.t0 if t is None else t
+        t = self.clock.now() - self.t_start if t is None else t
         self.out.events.append((t, text))
         self.err.write(f"[{t:8.2f} s] {text}\n")
         self.err.flush()
@@ -286,6 +278,8 @@ class _Bridge:
             return
         now = self.clock.now()
         self.state.update(msg, now)
+        if isinstance(self.estimator, ImuEstimator):
+            self.estimator.observe(msg)
         sample = DepthReader.raw(msg)
         if sample is None:
             return
@@ -405,7 +399,7 @@ class _Bridge:
         self.t0 = self.out.clock_start = self.clock.now() + 0.5 * self.dt
         if self.o.target is not None:  # a live set point: a step from where the vehicle is
             self.reference = Reference("step", z_start=self.depth, z_final=self.o.target)
-        self.event(f"control starts at depth {self.depth:.3f} m", 0.0)
+        self.event(f"control starts at depth {self.depth:.3f} m")
         yield from self._control()
         yield from self._finish()
 
@@ -521,7 +515,7 @@ class _Bridge:
 def bridge_loop(
     opts: BridgeOptions,
     stepper: ControllerStepper,
-    estimator: RateEstimator,
+    estimator: RateEstimator | ImuEstimator,
     vehicle: Vehicle,
     reference: Reference,
     err: TextIO,
@@ -558,7 +552,7 @@ def bridge_loop(
 def run_bridge(
     opts: BridgeOptions,
     stepper: ControllerStepper,
-    estimator: RateEstimator,
+    estimator: RateEstimator | ImuEstimator,
     vehicle: Vehicle,
     reference: Reference,
     err: TextIO | None = None,

@@ -4,7 +4,8 @@ In this order, after the vehicle's first heartbeat (``docs/mavlink.md``, "Prefli
 
 1. **streams**: ``MAV_CMD_SET_MESSAGE_INTERVAL`` for the depth streams at the telemetry rate
    (``SCALED_PRESSURE2``, ``GLOBAL_POSITION_INT``; ``VFR_HUD`` only when it is the forced source)
-   (``SYS_STATUS`` at 1 Hz when flying a measured thruster curve: its battery voltage)
+   (``SYS_STATUS`` at 1 Hz when flying a measured thruster curve: its battery voltage; the IMU
+   message and ``ATTITUDE`` at the IMU filter's rate when it estimates the depth)
    and ``PARAM_REQUEST_READ`` of ``JS_GAIN_DEFAULT`` and ``JS_THR_GAIN``, repeated every second of
    the measurement window (a request lost while the autopilot boots is asked again);
 2. **mode** (``--set-mode``): ``MAV_CMD_DO_SET_MODE`` every :data:`RETRY` s until the heartbeat
@@ -70,6 +71,7 @@ class Host(Protocol):
     state: VehicleState
     reader: DepthReader
     vehicle: Vehicle
+    estimator: Any  # RateEstimator or ImuEstimator
     raws: dict[str, list[tuple[float, float]]]
     measuring: bool
     source: str | None
@@ -92,6 +94,11 @@ def _command(b: Host, command: int, *params: float) -> None:
     b.conn.mav.command_long_send(b.sys, b.comp or 1, command, 0, *p)
 
 
+def _imu_streams(b: Host) -> tuple[str, ...]:
+    """The IMU filter's streams (none for another estimator)."""
+    return tuple(getattr(b.estimator, "streams", ()))
+
+
 def _request_streams(b: Host) -> None:
     kinds = ["SCALED_PRESSURE2", "GLOBAL_POSITION_INT"]
     if b.o.depth_source == "vfr_hud":
@@ -100,6 +107,8 @@ def _request_streams(b: Host) -> None:
         _command(b, MAV_CMD_SET_MESSAGE_INTERVAL, MESSAGE_IDS[kind], 1e6 / b.o.telemetry)
     if b.o.thrust_map == "curve" and b.vehicle.curve != "linear":  # its battery voltage, 1 Hz
         _command(b, MAV_CMD_SET_MESSAGE_INTERVAL, MESSAGE_IDS["SYS_STATUS"], 1e6)
+    for kind in _imu_streams(b):
+        _command(b, MAV_CMD_SET_MESSAGE_INTERVAL, MESSAGE_IDS[kind], 1e6 / b.estimator.rate)
     for name in GAIN_PARAMS:
         if name not in b.state.params:
             b.conn.mav.param_request_read_send(b.sys, b.comp or 1, name.encode(), -1)
@@ -175,7 +184,7 @@ def _measure(b: Host) -> Loop[bool]:
     now = b.clock.now()
     # the rates of the window's second half: what the requests made of the streams
     half = start + 0.5 * o.measure
-    rates = {k: st.rate(k, half, now) for k in STREAM_OF.values()}
+    rates = {k: st.rate(k, half, now) for k in (*STREAM_OF.values(), *_imu_streams(b))}
     b.out.rates = {k: round(v, 3) for k, v in rates.items()}
     b.event("measured rates: " + ", ".join(f"{k} {v:.1f} Hz" for k, v in rates.items()))
     need = RATE_TOLERANCE * o.min_rate
@@ -188,6 +197,11 @@ def _measure(b: Host) -> Loop[bool]:
         b.refuse(f"vehicle {b.vehicle.name!r} has no water density for the pressure depth: "
                  "give --density KG/M3 or another --depth-source")  # fmt: skip
         return False
+    for kind in _imu_streams(b):  # the IMU filter's prediction needs its stream at its rate
+        if not rates[kind] >= RATE_TOLERANCE * b.estimator.rate:
+            b.refuse(f"{kind} arrives at {rates[kind]:.2f} Hz, below the IMU filter's "
+                     f"{b.estimator.rate:g} Hz (--imu-rate)")  # fmt: skip
+            return False
     rate = rates[STREAM_OF[source]]
     if not rate >= need:
         b.refuse(f"{STREAM_OF[source]} arrives at {rate:.2f} Hz, below the required "

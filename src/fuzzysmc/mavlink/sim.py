@@ -8,7 +8,10 @@ hold then disarm). It sends ``HEARTBEAT`` (``MAV_TYPE_SUBMARINE``, armed flag, m
 each stream at its rate, with Gaussian depth noise: ``GLOBAL_POSITION_INT`` (``alt`` above sea
 level, ``home_alt - z``; ``relative_alt`` above the ``origin_alt`` datum; ``vz`` lagged and noisy,
 as an EKF's), ``VFR_HUD`` (``alt`` above sea level; both altitudes 0 before the EKF is ready),
-``SCALED_PRESSURE2`` (absolute pressure ``101325 Pa + ρ g z``) and ``PilotGain``. It takes
+``SCALED_PRESSURE2`` (absolute pressure ``101325 Pa + ρ g z``), ``PilotGain`` and, when
+requested, an IMU (``SCALED_IMU2``, ``SCALED_IMU``, ``RAW_IMU``, ``HIGHRES_IMU``: the specific
+force ``a - g`` on the down axis, ``a`` the heave acceleration over the last IMU period, plus a
+constant bias and Gaussian noise) and a level ``ATTITUDE``. It takes
 ``MANUAL_CONTROL`` addressed to its system id (or to 0) and maps ``z`` to thrust with
 :func:`~.mapping.z_to_thrust` through the gain (the vehicle file's thrust map), while armed in
 MANUAL or STABILIZE.
@@ -130,6 +133,9 @@ def parse_fault(text: str) -> Fault:
     return Fault(kind, start, duration)
 
 
+_IMUS = ("SCALED_IMU2", "SCALED_IMU", "RAW_IMU", "HIGHRES_IMU")
+
+
 @dataclass(frozen=True)
 class SimOptions:
     """The ``fuzzysmc mavlink-sim`` flags (SI units).
@@ -151,6 +157,8 @@ class SimOptions:
         reports it, equal to ``alt``).
     vz_lag, vz_noise
         ``vz``: first-order lag (s) and noise standard deviation (m/s) on the true heave rate.
+    imu_noise, imu_bias
+        The IMU's vertical acceleration: noise standard deviation and constant bias (m/s²).
     autopilot
         The autopilot's settings (:class:`~.sim_autopilot.AutopilotOptions`).
     duration
@@ -181,6 +189,8 @@ class SimOptions:
     origin_alt: float = 0.0
     vz_lag: float = 0.3
     vz_noise: float = 0.02
+    imu_noise: float = 0.02
+    imu_bias: float = 0.05
     autopilot: AutopilotOptions = field(default_factory=AutopilotOptions)
     duration: float = math.inf
     z0: float = 0.0
@@ -246,7 +256,9 @@ class _Sim:
         rho = vehicle.water_density if math.isfinite(vehicle.water_density) else FRESH
         g = vehicle.gravity if math.isfinite(vehicle.gravity) else STANDARD_GRAVITY
         self.rho_g = rho * g
+        self.g = g
         self.vz_state = 0.0  # m/s, the lagged rate
+        self.imu_tw = (0.0, 0.0)  # (s, m/s): the physics time and heave rate of the last IMU
         self.vz_time = 0.0  # s, when it was last updated
         self.regime = "off"  # what drives the thrusters: z, alt_hold or off (disarmed)
         self.pilot_on: dict[str, bool] = {}  # the pilot's faults in force
@@ -344,6 +356,12 @@ class _Sim:
             mv = 65535 if v is None else int(round(1000.0 * v))  # UINT16_MAX: not measured
             mav.sys_status_send(0, 0, 0, 0, mv, -1, -1, 0, 0, 0, 0, 0, 0)
             return
+        if name == "ATTITUDE":  # level: the heave simulation has no roll or pitch
+            mav.attitude_send(boot_ms, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            return
+        if name in _IMUS:
+            self.imu(name, boot_ms)
+            return
         if name == "VFR_HUD" and self.fault("foreign", now):
             self.foreign(boot_ms)
         if self.fault("nan", now):
@@ -366,6 +384,25 @@ class _Sim:
         else:  # SCALED_PRESSURE2, hPa
             mav.scaled_pressure2_send(boot_ms, (P_SURFACE + self.rho_g * zm) / 100.0, 0.0, 1500)
         self.out.rows.append((now, "tel", -1, math.nan, zm, w))
+
+    def imu(self, name: str, boot_ms: int) -> None:
+        """Send one IMU message: the specific force of the heave acceleration since the last."""
+        t, w = self.phys.t, self.phys.w
+        t0, w0 = self.imu_tw
+        self.imu_tw = (t, w)
+        a = (w - w0) / (t - t0) if t > t0 else 0.0
+        if self.o.imu_noise > 0.0:
+            a += self.o.imu_noise * float(self.rng.standard_normal())
+        fz = a - self.g + self.o.imu_bias  # m/s², body down axis (level)
+        mav, mg = self.conn.mav, 1000.0 / STANDARD_GRAVITY
+        if name == "HIGHRES_IMU":
+            mav.highres_imu_send(int(t * 1e6), 0.0, 0.0, fz, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                 1013.25, 0.0, 0.0, 20.0, 7)  # fmt: skip
+        elif name == "RAW_IMU":
+            mav.raw_imu_send(int(t * 1e6), 0, 0, int(round(fz * mg)), 0, 0, 0, 0, 0, 0)
+        else:
+            send = mav.scaled_imu2_send if name == "SCALED_IMU2" else mav.scaled_imu_send
+            send(boot_ms, 0, 0, int(round(fz * mg)), 0, 0, 0, 0, 0, 0)
 
     def foreign(self, boot_ms: int) -> None:
         """The ``foreign`` fault's garbage and other systems' messages (the module docstring)."""
@@ -466,13 +503,15 @@ def _check(opts: SimOptions) -> None:
         if not (math.isfinite(value) and value > 0.0):
             raise ValueError(f"--{name}: must be finite and > 0, got {value!r}")
     for name, value in (
+        ("imu-noise", opts.imu_noise),
         ("noise", opts.noise),
         ("vz-lag", opts.vz_lag),
         ("vz-noise", opts.vz_noise),
     ):
         if not (math.isfinite(value) and value >= 0.0):
             raise ValueError(f"--{name}: must be finite and >= 0, got {value!r}")
-    for name, value in (("home-alt", opts.home_alt), ("origin-alt", opts.origin_alt)):
+    for name, value in (("home-alt", opts.home_alt), ("origin-alt", opts.origin_alt),
+                        ("imu-bias", opts.imu_bias)):  # fmt: skip
         if not math.isfinite(value):
             raise ValueError(f"--{name}: must be finite, got {value!r}")
 

@@ -24,6 +24,7 @@ from fuzzysmc.build import build_controller, build_estimator
 from fuzzysmc.control import Controller
 from fuzzysmc.cstructs import controller_config, estimator_config
 from fuzzysmc.estimators import Estimator
+from fuzzysmc.mavlink.imu import ImuEstimator
 from fuzzysmc.mavlink.mapping import Z_MAX, Z_MIN, Z_NEUTRAL, thrust_to_z, z_to_thrust
 from fuzzysmc.native import ControllerState, EstimatorState, load_library
 from fuzzysmc.plan import run_spec
@@ -258,7 +259,7 @@ class Decision(NamedTuple):
 
 def decide(
     stepper: ControllerStepper,
-    estimator: RateEstimator,
+    estimator: RateEstimator | ImuEstimator,
     vehicle: Vehicle,
     t: float,
     ref: tuple[float, float, float],
