@@ -424,7 +424,7 @@ def _fly_bridge(a: argparse.Namespace, s: Any, design: Path, port: int, name: st
         "--thrust-map", "curve", "--curve-blend", "0", f"--rest={a.rest}",
         "--log", str(log), "--json", str(js), "--force",
         *(["--estimator", "imu", "--imu-rate", f"{a.imu_rate:g}", *a.imu_args.split()]
-          if a.fly_imu else []),
+          if a.fly_imu or a.estimator == "imu" else []),
     ]  # fmt: skip
     (out / f"{name}_bridge.cmd").write_text(" ".join(cmd[1:]) + "\n")
     rows = FlightLog()
@@ -643,9 +643,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="SCALED_PRESSURE2 rate (Hz; SITL's barometer updates at 10 Hz)")  # fmt: skip
     p.add_argument("--density", type=float, default=SITL_WATER,
                    help="water density of the pressure depth (kg/m^3; default: SITL's 1024)")  # fmt: skip
-    p.add_argument("--estimator", default="model", choices=("model", "kalman", "difference"),
+    p.add_argument("--estimator", default="model", choices=("model", "kalman", "difference", "imu"),
                    help="fuzzysmc design --estimator: the heave-rate estimator designed for and "
-                   "flown (default: model)")  # fmt: skip
+                   "flown (default: model; imu: flown by fuzzysmc mavlink --estimator imu)")  # fmt: skip
     p.add_argument("--fly-imu", action="store_true",
                    help="fly with fuzzysmc mavlink --estimator imu (the IMU + pressure filter)")  # fmt: skip
     p.add_argument("--imu-rate", type=float, default=50.0,
