@@ -66,3 +66,18 @@ def test_the_event_log_runs_on_one_clock_from_the_bridges_start() -> None:
     assert math.isfinite(b.clock_start)
     stop = next(t for t, text in b.events if text.startswith("stop:"))
     assert stop >= start + 3.0 - 1e-9  # the 3 s of control come after control's start
+
+
+@pytest.mark.parametrize(("key", "value"), [("imu_noise", -0.1), ("imu_noise", math.nan),
+                                            ("imu_bias", math.inf)])  # fmt: skip
+def test_the_simulators_imu_options_are_checked(key: str, value: float) -> None:
+    import io
+
+    from fuzzysmc.mavlink.clock import LockStep
+    from fuzzysmc.mavlink.link import StopFlag
+    from fuzzysmc.mavlink.sim import sim_loop
+
+    from .loopback import VEHICLE
+
+    with pytest.raises(ValueError, match=key.replace("_", "-")):
+        sim_loop(VEHICLE, ideal_sim(**{key: value}), io.StringIO(), LockStep(limit=1.0), StopFlag())
