@@ -119,15 +119,7 @@ class WallClock:
     def wait(self, conn: Any, until: float) -> None:
         """``select`` on the link's socket until the scaled time ``until`` (a short sleep when
         the link has no descriptor)."""
-        timeout = self._wall(until)
-        fd = getattr(conn, "fd", None)
-        if fd is None:
-            time.sleep(min(timeout, 0.005))
-            return
-        try:
-            select.select([fd], [], [], timeout)
-        except (OSError, ValueError):  # a closed descriptor: the caller's next read reports it
-            time.sleep(min(timeout, 0.005))
+        _select_wait(conn, self._wall(until))
 
 
 class AutopilotClock:
@@ -177,15 +169,7 @@ class AutopilotClock:
 
     def wait(self, conn: Any, until: float) -> None:
         """``select`` on the link's socket for at most ``hold`` of autopilot time."""
-        timeout = self._wall_wait(until)
-        fd = getattr(conn, "fd", None)
-        if fd is None:
-            time.sleep(min(timeout, 0.005))
-            return
-        try:
-            select.select([fd], [], [], timeout)
-        except (OSError, ValueError):
-            time.sleep(min(timeout, 0.005))
+        _select_wait(conn, self._wall_wait(until))
 
 
 class LockStepError(RuntimeError):
@@ -276,3 +260,16 @@ class LockStep:
             for i in range(n):
                 if waits[i] is not None:
                     loops[i].close()
+
+
+def _select_wait(conn: Any, timeout: float) -> None:
+    """``select`` on ``conn``'s socket for at most ``timeout`` s of wall time (a short sleep when
+    the link has no descriptor, or a closed one: the caller's next read reports it)."""
+    fd = getattr(conn, "fd", None)
+    if fd is None:
+        time.sleep(min(timeout, 0.005))
+        return
+    try:
+        select.select([fd], [], [], timeout)
+    except (OSError, ValueError):
+        time.sleep(min(timeout, 0.005))
